@@ -1,0 +1,23 @@
+# conda route: conda env create -f environment.yml && conda activate pchip
+# The same packages as pyproject.toml (tests/test_setup.py checks it).
+name: pchip
+channels:
+  - conda-forge
+dependencies:
+  - python>=3.11
+  - pip
+  - numpy>=2.0,<3
+  - sympy>=1.12,<2
+  - matplotlib==3.11.2
+  - mpmath>=1.3,<2
+  - jax>=0.10,<0.11
+  - tqdm>=4.60
+  # test extra
+  - pytest>=8
+  - hypothesis>=6.100
+  - scipy>=1.11
+  - nbclient>=0.10
+  - nbformat>=5.9
+  - ipykernel>=6.29
+  - pip:
+      - -e .

@@ -1,0 +1,4 @@
+"""python -m pchip: see pchip.cli."""
+from .cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,85 @@
+"""Error-free transformations and double-double arithmetic, for any array API.
+
+A double-double number is a pair (hi, lo) of doubles with hi = fl(hi + lo)
+and value hi + lo, carrying about 106 bits.  Only +, -, * and / are used, so
+the same functions run on NumPy arrays and on JAX arrays (under jit too; XLA
+does not reassociate floating-point sums by default).  Products use Dekker's
+splitting rather than a fused multiply-add, which NumPy lacks; inputs must be
+below 2^996 in magnitude (the solvers normalise their inputs first).
+
+References: Dekker (1971); Knuth, TAOCP vol. 2, 4.2.2; Hida, Li & Bailey,
+"Library for double-double and quad-double arithmetic" (2007).
+"""
+from __future__ import annotations
+
+_SPLITTER = 134217729.0  # 2^27 + 1
+
+
+def two_sum(a, b):
+    """Knuth's TwoSum: s + e == a + b exactly, s = fl(a + b)."""
+    s = a + b
+    bb = s - a
+    e = (a - (s - bb)) + (b - bb)
+    return s, e
+
+
+def quick_two_sum(a, b):
+    """Dekker's FastTwoSum, valid when |a| >= |b| (or a == 0)."""
+    s = a + b
+    return s, b - (s - a)
+
+
+def split(a):
+    """Dekker's split of a into two 26-bit halves, a == hi + lo."""
+    c = _SPLITTER * a
+    hi = c - (c - a)
+    return hi, a - hi
+
+
+def two_prod(a, b):
+    """Dekker's TwoProduct: p + e == a * b exactly, p = fl(a * b)."""
+    p = a * b
+    ah, al = split(a)
+    bh, bl = split(b)
+    e = ((ah * bh - p) + ah * bl + al * bh) + al * bl
+    return p, e
+
+
+def dd_add(a, b):
+    """(hi, lo) + (hi, lo), accurate version (Hida-Li-Bailey ieee_add)."""
+    s, e = two_sum(a[0], b[0])
+    t, f = two_sum(a[1], b[1])
+    e = e + t
+    s, e = quick_two_sum(s, e)
+    e = e + f
+    return quick_two_sum(s, e)
+
+
+def dd_mul(a, b):
+    """(hi, lo) * (hi, lo)."""
+    p, e = two_prod(a[0], b[0])
+    e = e + (a[0] * b[1] + a[1] * b[0])
+    return quick_two_sum(p, e)
+
+
+def dd_mul_d(a, b):
+    """(hi, lo) * double."""
+    p, e = two_prod(a[0], b)
+    e = e + a[1] * b
+    return quick_two_sum(p, e)
+
+
+def dd_div(a, b):
+    """(hi, lo) / (hi, lo), by one correction of the double quotient."""
+    q1 = a[0] / b[0]
+    r = dd_add(a, dd_mul_d(b, -q1))
+    q2 = r[0] / b[0]
+    r = dd_add(r, dd_mul_d(b, -q2))
+    q3 = r[0] / b[0]
+    s, e = quick_two_sum(q1, q2)
+    return dd_add((s, e), (q3, 0.0 * q3))
+
+
+def dd_scale(a, k):
+    """(hi, lo) * k for a power of two k (exact)."""
+    return a[0] * k, a[1] * k

@@ -1,0 +1,87 @@
+"""The cubic Hermite basis (Eqs. 5-9) and the tangent rules (Eqs. 1-4).
+
+These are the building blocks shared by the paper mirror (:mod:`pchip.paper`),
+the keyframe curves (:mod:`pchip.spline`) and the project's own solvers.
+
+Tangent rules for unit steps between keys (Figs. 1-3 of the paper):
+
+* :func:`regular_tangent` -- mean of the adjacent differences (the "regular"
+  cubic Hermite / Catmull-Rom interpolant, Figs. 1-3 left);
+* :func:`harmonic_tangent` -- harmonic mean, Eqs. (1)-(3) (middle);
+* :func:`monotone_tangent` -- harmonic mean with the monotonic constraint of
+  Eq. (4) (right); this is the paper's PCHIP.
+
+The harmonic rules use the paper's absolute threshold ``PAPER_EPS = 1e-20``
+(Fig. 11): the tangent is zero when |d_{k-1}|, |d_k| or |Delta_k| is below it.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: The absolute threshold used throughout the paper's listings (Figs. 8-11).
+PAPER_EPS = 1e-20
+
+
+def basis(t):
+    """Hermite basis h1..h4 of Eqs. (5)-(8), evaluated as printed."""
+    t2 = t * t
+    t3 = t2 * t
+    h1 = 2.0 * t3 - 3.0 * t2 + 1.0
+    h2 = -2.0 * t3 + 3.0 * t2
+    h3 = t3 - 2.0 * t2 + t
+    h4 = t3 - t2
+    return h1, h2, h3, h4
+
+
+def basis_derivative(t):
+    """d/dt of the basis h1..h4 (for f'(t) in Newton's method, Eq. 10)."""
+    t2 = t * t
+    return (6.0 * t2 - 6.0 * t, -6.0 * t2 + 6.0 * t,
+            3.0 * t2 - 4.0 * t + 1.0, 3.0 * t2 - 2.0 * t)
+
+
+def hermite(x1, x2, m1, m2, t):
+    """Eq. (9): y = h1 x1 + h2 x2 + h3 m1 + h4 m2 on the unit segment."""
+    h1, h2, h3, h4 = basis(t)
+    return h1 * x1 + h2 * x2 + h3 * m1 + h4 * m2
+
+
+def hermite_derivative(x1, x2, m1, m2, t):
+    """dy/dt of Eq. (9)."""
+    g1, g2, g3, g4 = basis_derivative(t)
+    return g1 * x1 + g2 * x2 + g3 * m1 + g4 * m2
+
+
+def regular_tangent(d_prev, d_next):
+    """Regular rule: the mean of the adjacent differences, (d_{k-1} + d_k) / 2."""
+    return 0.5 * (np.asarray(d_prev, dtype=float) + np.asarray(d_next, dtype=float))
+
+
+def harmonic_tangent(d_prev, d_next, eps=PAPER_EPS):
+    """Eqs. (2)-(3): m_k = 2 / (1/d_{k-1} + 1/d_k), zero near the singularities.
+
+    As in Fig. 11, m_k = 0 when |d_{k-1}| < eps, |d_k| < eps or
+    |Delta_k| < eps.  Without the monotonic constraint the tangent blows up
+    where the differences change sign and Delta_k nearly cancels (Fig. 2).
+    """
+    d_prev = np.asarray(d_prev, dtype=float)
+    d_next = np.asarray(d_next, dtype=float)
+    with np.errstate(all="ignore"):
+        delta = 1.0 / d_prev + 1.0 / d_next
+        m = 2.0 / delta
+    zero = (np.abs(d_prev) < eps) | (np.abs(d_next) < eps) | (np.abs(delta) < eps)
+    return np.where(zero, 0.0, m)
+
+
+def monotone_tangent(d_prev, d_next, eps=PAPER_EPS):
+    """Eq. (4): the harmonic tangent, set to zero where d_{k-1} d_k < 0."""
+    d_prev = np.asarray(d_prev, dtype=float)
+    d_next = np.asarray(d_next, dtype=float)
+    return np.where(d_prev * d_next < 0.0, 0.0, harmonic_tangent(d_prev, d_next, eps))
+
+
+TANGENT_RULES = {
+    "regular": regular_tangent,
+    "harmonic": harmonic_tangent,
+    "monotone": monotone_tangent,
+}

@@ -1,0 +1,238 @@
+"""A faithful mirror of Fridenfalk (2014), readable beside the paper.
+
+Every function follows the paper's equations or its C++ listings (Figs. 7-11)
+operation for operation, in IEEE double precision, *including* its absolute
+thresholds (1e-20), its acceptance window for roots (|Im t| < 1e-7,
+-1e-7 <= Re t <= 1 + 1e-7) and its order of root selection (t2, t1, t3).
+Quirks are kept on purpose; the project's own solvers live in
+:mod:`pchip.inverse`.
+
+All functions take Python floats (and return a float) or NumPy arrays that
+broadcast (and return an array), with the same result element by element.
+
+Two gaps in the published listings had to be filled:
+
+* **b1 in Poly3 (Fig. 10)** is passed to ``CX_Power`` but never computed.  We
+  restore it from Eq. (22), u3 = (a0 + sqrt(b0))^(1/3): b1 = a0 + sqrt(b0) + 0i
+  when b0 >= 0 and b1 = a0 + i sqrt(-b0) when b0 < 0 (the complex square root).
+* **CX_Inv, CX_Mult, CX_Add, CX_Mk** are declared (Fig. 12) but not listed;
+  we use the textbook formulas (1/z = conj(z) / (x^2 + y^2)).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ._calling import float_or_array
+from .hermite import (PAPER_EPS, basis, basis_derivative, harmonic_tangent,  # noqa: F401
+                      hermite, hermite_derivative, monotone_tangent, regular_tangent)
+
+#: Root-acceptance tolerance e0 of Fig. 10.
+ROOT_TOL = 1e-7
+
+#: Branch codes returned by ``poly3(..., return_root=True)``.
+ROOT_NONE, ROOT_POLY2, ROOT_T1, ROOT_T2, ROOT_T3 = -1, 0, 1, 2, 3
+
+#: Newton's iteration cap (the paper gives none; 100 is never reached for
+#: monotone segments in our experiments, see tests/test_paper.py).
+NEWTON_MAX_ITER = 100
+
+
+def tangents(x0, x1, x2, x3):
+    """Eqs. (1)-(4) as coded in Fig. 11: the monotone harmonic tangents m1, m2.
+
+    d_k = x_{k+1} - x_k; m_k = 2 / (1/d_{k-1} + 1/d_k), set to 0 when
+    d_{k-1} d_k < 0 or when |d_{k-1}|, |d_k| or |Delta_k| < 1e-20.
+    """
+    d0, d1, d2 = x1 - x0, x2 - x1, x3 - x2
+    return monotone_tangent(d0, d1), monotone_tangent(d1, d2)
+
+
+@float_or_array
+def pchip(x0, x1, x2, x3, t):
+    """Eqs. (1)-(9): the paper's PCHIP on the segment [x1, x2], t in [0, 1]."""
+    m1, m2 = tangents(x0, x1, x2, x3)
+    return hermite(x1, x2, m1, m2, t)
+
+
+@float_or_array
+def cubic_coefficients(x0, x1, x2, x3, y):
+    """Eqs. (13)-(16): A, B, C, D of f(t) = A t^3 + B t^2 + C t + D (Eq. 12).
+
+    Evaluated in the order of Fig. 11 (A = 2 x1 - 2 x2 + m1 + m2, ...).
+    """
+    return _cubic_coefficients(x0, x1, x2, x3, y)
+
+
+def _cubic_coefficients(x0, x1, x2, x3, y):
+    m1, m2 = tangents(x0, x1, x2, x3)
+    A = 2.0 * x1 - 2.0 * x2 + m1 + m2
+    B = -3.0 * x1 + 3.0 * x2 - 2.0 * m1 - m2
+    C = m1
+    D = x1 - y
+    return A, B, C, D
+
+
+def _accept(t):
+    """Fig. 8/9 acceptance of a real root: 0 <= t <= 1."""
+    return (t >= 0.0) & (t <= 1.0)
+
+
+def _poly1(C, D):
+    t = -D / C
+    return np.where(np.abs(C) < PAPER_EPS, 0.5, np.where(_accept(t), t, -1.0))
+
+
+def _poly2(B, C, D):
+    c1 = 1.0 / (2.0 * B)
+    c2 = C * C - 4.0 * B * D
+    x = -C * c1
+    identical = np.where(_accept(x), x, -1.0)
+    c3 = np.sqrt(c2)
+    t1 = -c1 * (C - c3)
+    t2 = -c1 * (C + c3)
+    distinct = np.where(_accept(t1), t1, np.where(_accept(t2), t2, -1.0))
+    out = np.where(c2 < 0.0, -1.0, np.where(np.abs(c2) < PAPER_EPS, identical, distinct))
+    return np.where(np.abs(B) < PAPER_EPS, _poly1(C, D), out)
+
+
+@float_or_array
+def poly1(C, D):
+    """Fig. 8: solve C t + D = 0 for 0 <= t <= 1.
+
+    Returns 0.5 when |C| < 1e-20 (so x1 == x2 gives t = 0.5), -1 when the
+    root lies outside [0, 1].
+    """
+    return _poly1(C, D)
+
+
+@float_or_array
+def poly2(B, C, D):
+    """Fig. 9: solve B t^2 + C t + D = 0 for 0 <= t <= 1, -1 when none.
+
+    Calls Poly1 when |B| < 1e-20; a discriminant below 1e-20 in magnitude is
+    treated as a double root; the root -(C - sqrt(c2)) / (2B) is tried first.
+    """
+    return _poly2(B, C, D)
+
+
+# --- Fig. 7 and Fig. 12: complex helpers, each a (real, imag) pair -----------
+
+def cx_power(bx, by, e):
+    """Fig. 7, CX_Power: the principal value of b^e by polar form."""
+    L1 = np.sqrt(bx * bx + by * by)
+    L2 = L1 ** e
+    A2 = e * np.arctan2(by, bx)
+    return L2 * np.cos(A2), L2 * np.sin(A2)
+
+
+def cx_inv(x, y):
+    """CX_Inv (declared in Fig. 12, not listed): conj(z) / |z|^2."""
+    d = x * x + y * y
+    return x / d, -y / d
+
+
+def cx_mult(ux, uy, vx, vy):
+    """CX_Mult (Fig. 12): the complex product."""
+    return ux * vx - uy * vy, ux * vy + uy * vx
+
+
+def _poly3(A, B, C, D):
+    """Fig. 10 in arrays; returns (t, branch code)."""
+    e0 = ROOT_TOL
+    e1 = 1.0 + e0
+    a0 = 9.0 * A * B * C - 27.0 * A * A * D - 2.0 * B * B * B     # Eq. (17)
+    a1 = 3.0 * A * C - B * B                                        # Eq. (18)
+    a2 = 2.0 ** (1.0 / 3.0)                                         # Eq. (19)
+    a3 = np.sqrt(3.0)
+    b0 = a0 * a0 + 4.0 * a1 * a1 * a1                               # Eq. (20)
+    u0 = 1.0 / (6.0 * a2 * A)                                       # Eq. (21)
+    u1 = 2.0 * u0 * a1 / a2
+    u2 = -a1 * a2 / (3.0 * A)
+    # b1 is used but never computed in Fig. 10; restored from Eq. (22).
+    sq = np.sqrt(np.abs(b0))
+    b1x = np.where(b0 >= 0.0, a0 + sq, a0)
+    b1y = np.where(b0 >= 0.0, 0.0, sq)
+    u3x, u3y = cx_power(b1x, b1y, 1.0 / 3.0)                        # Eq. (22)
+    ix, iy = cx_inv(u3x, u3y)
+    u4 = -B / (3.0 * A)                                             # Eq. (23)
+    v1x, v1y = -u0 * u3x, -u0 * u3y
+    v2x, v2y = u1 * ix, u1 * iy
+    # Eq. (25), upper signs: t2 = v1 (1 + i sqrt3) + v2 (1 - i sqrt3) + u4
+    c1x, c1y = cx_mult(v1x, v1y, 1.0, a3)
+    c2x, c2y = cx_mult(v2x, v2y, 1.0, -a3)
+    t2x, t2y = c1x + c2x + u4, c1y + c2y + 0.0
+    # Eq. (24): t1 = 2 u0 u3 + u2 / u3 + u4
+    t1x = 2.0 * u0 * u3x + u2 * ix + u4
+    t1y = 2.0 * u0 * u3y + u2 * iy + 0.0
+    # Eq. (25), lower signs
+    c1x, c1y = cx_mult(v1x, v1y, 1.0, -a3)
+    c2x, c2y = cx_mult(v2x, v2y, 1.0, a3)
+    t3x, t3y = c1x + c2x + u4, c1y + c2y + 0.0
+
+    def ok(tx, ty):
+        return (np.abs(ty) < e0) & (tx >= -e0) & (tx <= e1)
+
+    ok2, ok1, ok3 = ok(t2x, t2y), ok(t1x, t1y), ok(t3x, t3y)
+    t = np.where(ok2, t2x, np.where(ok1, t1x, np.where(ok3, t3x, -1.0)))
+    code = np.where(ok2, ROOT_T2, np.where(ok1, ROOT_T1, np.where(ok3, ROOT_T3, ROOT_NONE)))
+    small = np.abs(A) < PAPER_EPS
+    t = np.where(small, _poly2(B, C, D), t)
+    code = np.where(small, ROOT_POLY2, code)
+    return t, code
+
+
+@float_or_array
+def poly3(A, B, C, D, return_root=False):
+    """Fig. 10: solve A t^3 + B t^2 + C t + D = 0 for a root near [0, 1].
+
+    Eqs. (17)-(25) with the listing's choices: Poly2 when |A| < 1e-20; roots
+    tried in the order t2, t1, t3; a root is accepted when |Im t| < 1e-7 and
+    -1e-7 <= Re t <= 1 + 1e-7 (so a returned t may lie slightly outside
+    [0, 1]); -1 when none is accepted.  ``b1`` is restored from Eq. (22), see
+    the module docstring.
+
+    With ``return_root=True`` also returns the branch that answered: 1, 2, 3
+    for t1, t2, t3; 0 where |A| < 1e-20 sent it to Poly2 (whatever Poly2
+    found); -1 where no root was accepted.
+    """
+    t, code = _poly3(A, B, C, D)
+    return (t, code) if return_root else t
+
+
+@float_or_array
+def inv_pchip_poly3(x0, x1, x2, x3, y):
+    """Fig. 11: the analytic inverse of PCHIP, clamped to [0, 1].
+
+    Tangents by Eqs. (1)-(4), coefficients by Eqs. (13)-(16), root by Poly3.
+    The -1 of "no root" clamps to 0, and x1 == x2 gives 0.5 (through Poly1).
+    """
+    A, B, C, D = _cubic_coefficients(x0, x1, x2, x3, y)
+    t, _ = _poly3(A, B, C, D)
+    return np.clip(t, 0.0, 1.0)
+
+
+@float_or_array
+def inv_pchip_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=NEWTON_MAX_ITER):
+    """Eqs. (10)-(11): InvPCHIP by Newton's method from t0 = 0.5.
+
+    t_{n+1} = t_n - f(t_n) / f'(t_n) with f(t) = PCHIP(t) - y, stopping when
+    |t_{n+1} - t_n| < delta.  The paper gives neither an iteration cap nor a
+    rule for f'(t_n) = 0; we stop after ``max_iter`` (100) steps, and where
+    f'(t_n) = 0 the iteration stops at t_n (so x1 == x2, where f' is
+    identically 0, returns 0.5 as the analytic method does).  The result is
+    clamped to [0, 1] like Fig. 11's.  NaN input stays NaN.
+    """
+    m1, m2 = tangents(x0, x1, x2, x3)
+    t = np.full(np.shape(y), 0.5)
+    active = np.ones(np.shape(y), dtype=bool)
+    for _ in range(int(max_iter)):
+        if not active.any():
+            break
+        f = hermite(x1, x2, m1, m2, t) - y
+        fp = hermite_derivative(x1, x2, m1, m2, t)
+        flat = fp == 0.0
+        t_new = np.where(flat, t, t - f / fp)
+        step = np.abs(t_new - t)
+        t = np.where(active, t_new, t)
+        active &= ~flat & ~(step < delta) & ~np.isnan(t_new)
+    return np.clip(t, 0.0, 1.0)

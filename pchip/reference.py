@@ -1,0 +1,130 @@
+"""Exact ground truth with mpmath: the forward PCHIP and its inverse.
+
+The reference is the *exact-arithmetic* PCHIP of the given doubles: every
+double is converted to an ``mpf`` exactly, the differences and the harmonic
+tangents are computed at the working precision, and the inverse is found by
+a bracketing method on [0, 1] (safeguarded Newton inside a shrinking
+bracket), never by an unguarded polynomial root finder.  Precision is set
+locally with ``mp.workdps``; the global ``mp.dps`` is never touched.
+
+Tangent rule: monotone harmonic, m_k = 0 when d_{k-1} d_k <= 0.  With
+``eps=PAPER_EPS`` the paper's absolute thresholds (|d|, |Delta| < 1e-20) are
+applied too; the default ``eps=0`` is the threshold-free rule of the
+project's solvers (:mod:`pchip.inverse`).  For ordinary data both agree.
+"""
+from __future__ import annotations
+
+import mpmath
+import numpy as np
+
+#: Working precision (decimal digits); results are correct to >= 40 digits.
+DEFAULT_DPS = 60
+
+
+def _mpf(x):
+    # float -> mpf is exact for every finite double.
+    return mpmath.mpf(float(x))
+
+
+def _tangent(d_prev, d_next, eps):
+    if d_prev * d_next <= 0:
+        return mpmath.mpf(0)
+    if eps and (abs(d_prev) < eps or abs(d_next) < eps):
+        return mpmath.mpf(0)
+    delta = 1 / d_prev + 1 / d_next
+    if eps and abs(delta) < eps:
+        return mpmath.mpf(0)
+    return 2 / delta
+
+
+def _segment(x0, x1, x2, x3, eps):
+    x0, x1, x2, x3 = (_mpf(v) for v in (x0, x1, x2, x3))
+    m1 = _tangent(x1 - x0, x2 - x1, eps)
+    m2 = _tangent(x2 - x1, x3 - x2, eps)
+    # Coefficients of Eq. (12) without D: P(t) = x1 + C t + B t^2 + A t^3.
+    A = 2 * (x1 - x2) + m1 + m2
+    B = 3 * (x2 - x1) - 2 * m1 - m2
+    return x1, x2, A, B, m1
+
+
+def pchip_exact(x0, x1, x2, x3, t, dps=DEFAULT_DPS, eps=0.0):
+    """Exact PCHIP (Eqs. 1-9) of the doubles x0..x3 at t, as an mpf."""
+    with mpmath.workdps(dps):
+        x1m, _, A, B, C = _segment(x0, x1, x2, x3, eps)
+        t = _mpf(t) if not isinstance(t, mpmath.mpf) else t
+        return +(x1m + t * (C + t * (B + t * A)))
+
+
+def inverse_exact(x0, x1, x2, x3, y, dps=DEFAULT_DPS, eps=0.0):
+    """The exact t in [0, 1] with PCHIP(t) = y, as an mpf (>= 40 digits).
+
+    y outside the segment's range clamps to t = 0 or 1; x1 == x2 gives 0.5
+    (the paper's convention); NaN input gives NaN.
+    """
+    if any(np.isnan(float(v)) for v in (x0, x1, x2, x3, y)):
+        return mpmath.mpf("nan")
+    with mpmath.workdps(dps):
+        x1m, x2m, A, B, C = _segment(x0, x1, x2, x3, eps)
+        ym = _mpf(y)
+        if x1m == x2m:
+            return mpmath.mpf("0.5")
+        sign = 1 if x2m > x1m else -1
+        # f(t) = sign * (P(t) - y) is non-decreasing on [0, 1].
+        D = x1m - ym
+
+        def f(t):
+            return sign * (D + t * (C + t * (B + t * A)))
+
+        def fprime(t):
+            return sign * (C + t * (2 * B + 3 * t * A))
+
+        if f(mpmath.mpf(0)) >= 0:
+            return mpmath.mpf(0)
+        if f(mpmath.mpf(1)) <= 0:
+            return mpmath.mpf(1)
+        lo, hi = mpmath.mpf(0), mpmath.mpf(1)
+        t = (ym - x1m) / (x2m - x1m)
+        tol = mpmath.mpf(10) ** (-(dps - 8))
+        for _ in range(20 * dps):
+            ft = f(t)
+            if ft == 0:
+                return +t
+            if ft < 0:
+                lo = t
+            else:
+                hi = t
+            fp = fprime(t)
+            t_new = t - ft / fp if fp != 0 else (lo + hi) / 2
+            if not (lo < t_new < hi):
+                t_new = (lo + hi) / 2
+            if abs(t_new - t) <= tol * abs(t_new) or hi - lo <= tol * lo:
+                return +t_new
+            t = t_new
+        raise RuntimeError("inverse_exact did not converge")  # pragma: no cover
+
+
+def ulp_error(t, t_exact):
+    """|t - t*| in units of the spacing of doubles at t* (a float)."""
+    t_exact = mpmath.mpf(t_exact)
+    nearest = float(t_exact)
+    if np.isnan(nearest):
+        return float("nan")
+    spacing = np.spacing(abs(nearest)) if nearest != 0 else np.nextafter(0.0, 1.0)
+    with mpmath.workdps(DEFAULT_DPS):
+        return float(abs(_mpf(t) - t_exact) / _mpf(spacing))
+
+
+def inverse_exact_array(x0, x1, x2, x3, y, dps=DEFAULT_DPS, eps=0.0):
+    """:func:`inverse_exact` over broadcast arrays, as an object array of mpf."""
+    arrays = np.broadcast_arrays(*[np.asarray(a, dtype=float) for a in (x0, x1, x2, x3, y)])
+    out = np.empty(arrays[0].shape, dtype=object)
+    for idx in np.ndindex(out.shape):
+        out[idx] = inverse_exact(*(a[idx] for a in arrays), dps=dps, eps=eps)
+    return out
+
+
+def ulp_errors(t, t_exact):
+    """:func:`ulp_error` elementwise over arrays (t floats, t_exact mpf)."""
+    t = np.asarray(t, dtype=float)
+    return np.array([ulp_error(a, b) for a, b in zip(t.ravel(), np.asarray(t_exact).ravel())]
+                    ).reshape(t.shape)

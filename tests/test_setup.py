@@ -1,0 +1,37 @@
+"""The two installation routes name the same packages and versions."""
+import re
+import tomllib
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _normalise(spec):
+    spec = spec.replace(" ", "")
+    name = re.match(r"[A-Za-z0-9_.\-]+", spec).group(0)
+    return name.lower(), spec[len(name):]
+
+
+def test_environment_yml_matches_pyproject():
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    wanted = {_normalise(s) for s in project["dependencies"] + project["optional-dependencies"]["test"]}
+    conda = set()
+    in_pip = False
+    for line in (ROOT / "environment.yml").read_text().splitlines():
+        stripped = line.split("#")[0].strip()
+        if stripped == "- pip:":
+            in_pip = True
+            continue
+        if in_pip or not stripped.startswith("- "):
+            continue
+        name, version = _normalise(stripped[2:])
+        if name not in ("python", "pip"):
+            conda.add((name, version))
+    assert conda == wanted
+    assert "-e ." in (ROOT / "environment.yml").read_text().split("pip:")[-1]
+
+
+def test_ci_runs_make_test():
+    assert "make test" in (ROOT / ".ci" / "run").read_text()
+    readme = (ROOT / "README.md").read_text()
+    assert "make reproduce" in readme and "make test" in readme

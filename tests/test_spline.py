@@ -1,0 +1,125 @@
+"""pchip.Spline: keyframe PCHIP, non-uniform PCHIP, LPCHIP, and its inverse."""
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from scipy.interpolate import PchipInterpolator
+
+from pchip import Spline, paper
+
+keys = st.lists(st.floats(-1e3, 1e3, allow_nan=False), min_size=2, max_size=12)
+
+
+def test_interior_segments_equal_the_paper():
+    v = np.array([0.0, 1.0, 3.0, 3.5, 7.0, 6.0, 20.0])
+    s = Spline(v)
+    t = np.arange(0, 65) / 64.0              # k + t is exact
+    for k in range(1, v.size - 2):
+        expected = paper.pchip(v[k - 1], v[k], v[k + 1], v[k + 2], t)
+        assert np.array_equal(s(k + t), expected)
+
+
+def test_end_segments_repeat_the_end_key():
+    v = np.array([2.0, 5.0, 6.0, 9.0])
+    s = Spline(v)
+    t = np.linspace(0, 1, 17)
+    assert np.array_equal(s(t), paper.pchip(v[0], v[0], v[1], v[2], t))
+    assert np.array_equal(s(2 + t), paper.pchip(v[1], v[2], v[3], v[3], t))
+
+
+@pytest.mark.parametrize("rule", ["regular", "harmonic", "monotone"])
+def test_tangent_rules_pass_through_keys(rule):
+    v = np.array([0.0, 2.0, 1.0, 5.0, 5.0, 3.0])
+    s = Spline(v, tangents=rule)
+    assert np.array_equal(s(np.arange(v.size, dtype=float)), v)
+
+
+def test_non_uniform_interior_matches_scipy():
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        n = rng.integers(4, 12)
+        u = np.cumsum(rng.uniform(0.1, 3.0, n))
+        v = rng.normal(size=n) * 10
+        s, ref = Spline(v, knots=u), PchipInterpolator(u, v)
+        q = np.linspace(u[1], u[-2], 301)
+        assert np.max(np.abs(s(q) - ref(q))) < 1e-9
+
+
+@given(keys)
+def test_monotone_segments_stay_between_their_keys(values):
+    v = np.array(values)
+    s = Spline(v)
+    u = np.linspace(0, v.size - 1, 40 * v.size)
+    y = s(u)
+    k = np.minimum(u.astype(int), v.size - 2)
+    lo, hi = np.minimum(v[k], v[k + 1]), np.maximum(v[k], v[k + 1])
+    slack = 1e-12 * (1 + np.abs(v).max())
+    assert np.all(y >= lo - slack) and np.all(y <= hi + slack)
+
+
+@given(st.lists(st.floats(0.0, 100.0), min_size=2, max_size=10), st.floats(0.0, 1.0))
+def test_inverse_round_trip(steps, fraction):
+    v = np.cumsum(np.array(steps) + 0.01)
+    s = Spline(v)
+    u = fraction * (v.size - 1)
+    assert s(s.inverse(s(u))) == pytest.approx(s(u), rel=1e-12, abs=1e-12)
+    assert s.inverse(s(u)) == pytest.approx(u, abs=1e-7)
+
+
+def test_inverse_arrays_keys_and_clamping():
+    v = np.array([0.0, 0.5, 2.0, 2.5, 4.0])
+    s = Spline(v)
+    assert np.array_equal(s.inverse(v), np.arange(5.0))
+    assert s.inverse(-1.0) == 0.0 and s.inverse(10.0) == 4.0
+    q = np.linspace(0, 4, 101)
+    assert np.max(np.abs(s.inverse(s(q)) - q)) < 1e-12
+    assert s.inverse(np.array([[1.0, 2.0]])).shape == (1, 2)
+
+
+def test_inverse_decreasing_plateau_and_knots():
+    s = Spline([5.0, 3.0, 3.0, 1.0])
+    assert s.inverse(3.0) == 1.0                     # the first u of the plateau
+    assert s.inverse(s(2.5)) == pytest.approx(2.5, abs=1e-12)
+    u = np.array([0.0, 0.3, 1.9, 2.0, 5.0])
+    s = Spline([0.0, 1.0, 4.0, 4.5, 9.0], knots=u)
+    q = np.linspace(0, 5, 77)
+    assert np.max(np.abs(s.inverse(s(q)) - q)) < 1e-12
+
+
+def test_lpchip_is_exp_of_pchip_of_log():
+    v = 3.146 ** np.arange(6.0)
+    s, base = Spline(v, log=True), Spline(np.log(v))
+    u = np.linspace(0, 5, 51)
+    assert np.allclose(s(u), np.exp(base(u)), rtol=1e-15)
+    assert s.inverse(s(2.3)) == pytest.approx(2.3, abs=1e-12)
+
+
+def test_nan_query_gives_nan():
+    s = Spline([0.0, 1.0, 2.0])
+    assert math.isnan(s(float("nan")))
+    assert math.isnan(s.inverse(float("nan")))
+    assert np.isnan(s(np.array([0.5, np.nan]))).tolist() == [False, True]
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(values=[1.0, np.nan]), "finite"),
+    (dict(values=[1.0, np.inf]), "finite"),
+    (dict(values=[1.0]), "at least two"),
+    (dict(values=[1.0, -2.0], log=True), "positive"),
+    (dict(values=[1.0, 2.0, 3.0], knots=[0.0, 2.0, 1.0]), "strictly increasing"),
+    (dict(values=[1.0, 2.0, 3.0], knots=[0.0, 1.0]), "length"),
+    (dict(values=[1.0, 2.0], tangents="cubic"), "tangents"),
+    (dict(values=[[1.0, 2.0]]), "one-dimensional"),
+])
+def test_bad_keys_are_refused(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        Spline(**kwargs)
+
+
+def test_inverse_refuses_non_monotone_curves():
+    with pytest.raises(ValueError, match="monotone"):
+        Spline([0.0, 2.0, 1.0]).inverse(0.5)
+    with pytest.raises(ValueError, match="monotone"):
+        Spline([0.0, 1.0, 2.0], tangents="regular").inverse(0.5)
