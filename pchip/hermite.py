@@ -52,32 +52,44 @@ def hermite_derivative(x1, x2, m1, m2, t):
     return g1 * x1 + g2 * x2 + g3 * m1 + g4 * m2
 
 
-def regular_tangent(d_prev, d_next):
+def _floats(xp, *arrays):
+    """Arrays of a floating dtype (float32, float64 and longdouble are kept)."""
+    out = []
+    for a in arrays:
+        a = xp.asarray(a)
+        if not xp.issubdtype(a.dtype, xp.floating):
+            a = a.astype(xp.float64)
+        out.append(a)
+    return out
+
+
+def regular_tangent(d_prev, d_next, xp=np):
     """Regular rule: the mean of the adjacent differences, (d_{k-1} + d_k) / 2."""
-    return 0.5 * (np.asarray(d_prev, dtype=float) + np.asarray(d_next, dtype=float))
+    d_prev, d_next = _floats(xp, d_prev, d_next)
+    return 0.5 * (d_prev + d_next)
 
 
-def harmonic_tangent(d_prev, d_next, eps=PAPER_EPS):
+def harmonic_tangent(d_prev, d_next, eps=PAPER_EPS, xp=np):
     """Eqs. (2)-(3): m_k = 2 / (1/d_{k-1} + 1/d_k), zero near the singularities.
 
     As in Fig. 11, m_k = 0 when |d_{k-1}| < eps, |d_k| < eps or
     |Delta_k| < eps.  Without the monotonic constraint the tangent blows up
     where the differences change sign and Delta_k nearly cancels (Fig. 2).
     """
-    d_prev = np.asarray(d_prev, dtype=float)
-    d_next = np.asarray(d_next, dtype=float)
+    d_prev, d_next = _floats(xp, d_prev, d_next)
     with np.errstate(all="ignore"):
         delta = 1.0 / d_prev + 1.0 / d_next
         m = 2.0 / delta
-    zero = (np.abs(d_prev) < eps) | (np.abs(d_next) < eps) | (np.abs(delta) < eps)
-    return np.where(zero, 0.0, m)
+    zero = (xp.abs(d_prev) < eps) | (xp.abs(d_next) < eps) | (xp.abs(delta) < eps)
+    return xp.where(zero, 0.0, m)
 
 
-def monotone_tangent(d_prev, d_next, eps=PAPER_EPS):
+def monotone_tangent(d_prev, d_next, eps=PAPER_EPS, xp=np):
     """Eq. (4): the harmonic tangent, set to zero where d_{k-1} d_k < 0."""
-    d_prev = np.asarray(d_prev, dtype=float)
-    d_next = np.asarray(d_next, dtype=float)
-    return np.where(d_prev * d_next < 0.0, 0.0, harmonic_tangent(d_prev, d_next, eps))
+    d_prev, d_next = _floats(xp, d_prev, d_next)
+    with np.errstate(over="ignore", under="ignore"):  # the product's sign survives both
+        opposite = d_prev * d_next < 0.0
+    return xp.where(opposite, 0.0, harmonic_tangent(d_prev, d_next, eps, xp=xp))
 
 
 TANGENT_RULES = {

@@ -37,14 +37,14 @@ ROOT_NONE, ROOT_POLY2, ROOT_T1, ROOT_T2, ROOT_T3 = -1, 0, 1, 2, 3
 NEWTON_MAX_ITER = 100
 
 
-def tangents(x0, x1, x2, x3):
+def tangents(x0, x1, x2, x3, xp=np):
     """Eqs. (1)-(4) as coded in Fig. 11: the monotone harmonic tangents m1, m2.
 
     d_k = x_{k+1} - x_k; m_k = 2 / (1/d_{k-1} + 1/d_k), set to 0 when
     d_{k-1} d_k < 0 or when |d_{k-1}|, |d_k| or |Delta_k| < 1e-20.
     """
     d0, d1, d2 = x1 - x0, x2 - x1, x3 - x2
-    return monotone_tangent(d0, d1), monotone_tangent(d1, d2)
+    return monotone_tangent(d0, d1, xp=xp), monotone_tangent(d1, d2, xp=xp)
 
 
 @float_or_array
@@ -63,8 +63,8 @@ def cubic_coefficients(x0, x1, x2, x3, y):
     return _cubic_coefficients(x0, x1, x2, x3, y)
 
 
-def _cubic_coefficients(x0, x1, x2, x3, y):
-    m1, m2 = tangents(x0, x1, x2, x3)
+def _cubic_coefficients(x0, x1, x2, x3, y, xp=np):
+    m1, m2 = tangents(x0, x1, x2, x3, xp=xp)
     A = 2.0 * x1 - 2.0 * x2 + m1 + m2
     B = -3.0 * x1 + 3.0 * x2 - 2.0 * m1 - m2
     C = m1
@@ -77,22 +77,22 @@ def _accept(t):
     return (t >= 0.0) & (t <= 1.0)
 
 
-def _poly1(C, D):
+def _poly1(C, D, xp=np):
     t = -D / C
-    return np.where(np.abs(C) < PAPER_EPS, 0.5, np.where(_accept(t), t, -1.0))
+    return xp.where(xp.abs(C) < PAPER_EPS, 0.5, xp.where(_accept(t), t, -1.0))
 
 
-def _poly2(B, C, D):
+def _poly2(B, C, D, xp=np):
     c1 = 1.0 / (2.0 * B)
     c2 = C * C - 4.0 * B * D
     x = -C * c1
-    identical = np.where(_accept(x), x, -1.0)
-    c3 = np.sqrt(c2)
+    identical = xp.where(_accept(x), x, -1.0)
+    c3 = xp.sqrt(xp.where(c2 < 0.0, 0.0, c2))  # the c2 < 0 lanes return -1 anyway
     t1 = -c1 * (C - c3)
     t2 = -c1 * (C + c3)
-    distinct = np.where(_accept(t1), t1, np.where(_accept(t2), t2, -1.0))
-    out = np.where(c2 < 0.0, -1.0, np.where(np.abs(c2) < PAPER_EPS, identical, distinct))
-    return np.where(np.abs(B) < PAPER_EPS, _poly1(C, D), out)
+    distinct = xp.where(_accept(t1), t1, xp.where(_accept(t2), t2, -1.0))
+    out = xp.where(c2 < 0.0, -1.0, xp.where(xp.abs(c2) < PAPER_EPS, identical, distinct))
+    return xp.where(xp.abs(B) < PAPER_EPS, _poly1(C, D, xp), out)
 
 
 @float_or_array
@@ -117,12 +117,12 @@ def poly2(B, C, D):
 
 # --- Fig. 7 and Fig. 12: complex helpers, each a (real, imag) pair -----------
 
-def cx_power(bx, by, e):
+def cx_power(bx, by, e, xp=np):
     """Fig. 7, CX_Power: the principal value of b^e by polar form."""
-    L1 = np.sqrt(bx * bx + by * by)
+    L1 = xp.sqrt(bx * bx + by * by)
     L2 = L1 ** e
-    A2 = e * np.arctan2(by, bx)
-    return L2 * np.cos(A2), L2 * np.sin(A2)
+    A2 = e * xp.arctan2(by, bx)
+    return L2 * xp.cos(A2), L2 * xp.sin(A2)
 
 
 def cx_inv(x, y):
@@ -136,23 +136,23 @@ def cx_mult(ux, uy, vx, vy):
     return ux * vx - uy * vy, ux * vy + uy * vx
 
 
-def _poly3(A, B, C, D):
+def _poly3(A, B, C, D, xp=np):
     """Fig. 10 in arrays; returns (t, branch code)."""
     e0 = ROOT_TOL
     e1 = 1.0 + e0
     a0 = 9.0 * A * B * C - 27.0 * A * A * D - 2.0 * B * B * B     # Eq. (17)
     a1 = 3.0 * A * C - B * B                                        # Eq. (18)
     a2 = 2.0 ** (1.0 / 3.0)                                         # Eq. (19)
-    a3 = np.sqrt(3.0)
+    a3 = 3.0 ** 0.5
     b0 = a0 * a0 + 4.0 * a1 * a1 * a1                               # Eq. (20)
     u0 = 1.0 / (6.0 * a2 * A)                                       # Eq. (21)
     u1 = 2.0 * u0 * a1 / a2
     u2 = -a1 * a2 / (3.0 * A)
     # b1 is used but never computed in Fig. 10; restored from Eq. (22).
-    sq = np.sqrt(np.abs(b0))
-    b1x = np.where(b0 >= 0.0, a0 + sq, a0)
-    b1y = np.where(b0 >= 0.0, 0.0, sq)
-    u3x, u3y = cx_power(b1x, b1y, 1.0 / 3.0)                        # Eq. (22)
+    sq = xp.sqrt(xp.abs(b0))
+    b1x = xp.where(b0 >= 0.0, a0 + sq, a0)
+    b1y = xp.where(b0 >= 0.0, 0.0 * sq, sq)
+    u3x, u3y = cx_power(b1x, b1y, 1.0 / 3.0, xp)                    # Eq. (22)
     ix, iy = cx_inv(u3x, u3y)
     u4 = -B / (3.0 * A)                                             # Eq. (23)
     v1x, v1y = -u0 * u3x, -u0 * u3y
@@ -170,14 +170,14 @@ def _poly3(A, B, C, D):
     t3x, t3y = c1x + c2x + u4, c1y + c2y + 0.0
 
     def ok(tx, ty):
-        return (np.abs(ty) < e0) & (tx >= -e0) & (tx <= e1)
+        return (xp.abs(ty) < e0) & (tx >= -e0) & (tx <= e1)
 
     ok2, ok1, ok3 = ok(t2x, t2y), ok(t1x, t1y), ok(t3x, t3y)
-    t = np.where(ok2, t2x, np.where(ok1, t1x, np.where(ok3, t3x, -1.0)))
-    code = np.where(ok2, ROOT_T2, np.where(ok1, ROOT_T1, np.where(ok3, ROOT_T3, ROOT_NONE)))
-    small = np.abs(A) < PAPER_EPS
-    t = np.where(small, _poly2(B, C, D), t)
-    code = np.where(small, ROOT_POLY2, code)
+    t = xp.where(ok2, t2x, xp.where(ok1, t1x, xp.where(ok3, t3x, -1.0)))
+    code = xp.where(ok2, ROOT_T2, xp.where(ok1, ROOT_T1, xp.where(ok3, ROOT_T3, ROOT_NONE)))
+    small = xp.abs(A) < PAPER_EPS
+    t = xp.where(small, _poly2(B, C, D, xp), t)
+    code = xp.where(small, ROOT_POLY2, code)
     return t, code
 
 
@@ -222,16 +222,25 @@ def inv_pchip_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=NEWTON_MAX_ITER):
     identically 0, returns 0.5 as the analytic method does).  The result is
     clamped to [0, 1] like Fig. 11's.  NaN input stays NaN.
     """
+    return _inv_pchip_newton(x0, x1, x2, x3, y, delta, max_iter)
+
+
+def newton_step(x1, x2, m1, m2, y, t, xp=np):
+    """One step of Eq. (10) on f of Eq. (11): (t_{n+1}, f'(t_n) == 0)."""
+    f = hermite(x1, x2, m1, m2, t) - y
+    fp = hermite_derivative(x1, x2, m1, m2, t)
+    flat = fp == 0.0
+    return xp.where(flat, t, t - f / xp.where(flat, 1.0, fp)), flat
+
+
+def _inv_pchip_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=NEWTON_MAX_ITER):
     m1, m2 = tangents(x0, x1, x2, x3)
-    t = np.full(np.shape(y), 0.5)
+    t = np.full_like(y, 0.5)
     active = np.ones(np.shape(y), dtype=bool)
     for _ in range(int(max_iter)):
         if not active.any():
             break
-        f = hermite(x1, x2, m1, m2, t) - y
-        fp = hermite_derivative(x1, x2, m1, m2, t)
-        flat = fp == 0.0
-        t_new = np.where(flat, t, t - f / fp)
+        t_new, flat = newton_step(x1, x2, m1, m2, y, t)
         step = np.abs(t_new - t)
         t = np.where(active, t_new, t)
         active &= ~flat & ~(step < delta) & ~np.isnan(t_new)

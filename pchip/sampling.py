@@ -18,12 +18,40 @@ import numpy as np
 DISTRIBUTIONS = ("unordered", "increasing")
 
 
-def sample(distribution, n, rng):
-    """(x, t0): x of shape (4, n) and t0 of shape (n,), drawn from ``rng``."""
+def _draw(distribution, n, uniform):
     if distribution == "unordered":
-        x = rng.random((4, n))
+        x = uniform((4, n))
     elif distribution == "increasing":
-        x = np.cumsum(rng.random((4, n)), axis=0)
+        x = np.cumsum(uniform((4, n)), axis=0)
     else:
         raise ValueError(f"distribution must be one of {DISTRIBUTIONS}, got {distribution!r}")
-    return x, rng.random(n)
+    return x, uniform(n)
+
+
+def sample(distribution, n, rng):
+    """(x, t0): x of shape (4, n) and t0 of shape (n,), drawn from ``rng``."""
+    return _draw(distribution, n, rng.random)
+
+
+#: RAND_MAX of the Microsoft C runtime (15-bit rand()), for the
+#: "rand()/RAND_MAX" hypothesis of results/REPORT.md.
+RAND_MAX_15 = 32767
+
+
+def sample_rand15(distribution, n, rng):
+    """As :func:`sample`, but every uniform is rand()/RAND_MAX with 15-bit rand()."""
+    def uniform(shape):
+        return rng.integers(0, RAND_MAX_15 + 1, size=shape) / RAND_MAX_15
+
+    return _draw(distribution, n, uniform)
+
+
+def sample_rand15_open(distribution, n, rng):
+    """As :func:`sample_rand15` with rand()/(RAND_MAX + 1): uniforms in [0, 1)."""
+    def uniform(shape):
+        return rng.integers(0, RAND_MAX_15 + 1, size=shape) / (RAND_MAX_15 + 1.0)
+
+    return _draw(distribution, n, uniform)
+
+
+SAMPLERS = {"uniform": sample, "rand15": sample_rand15, "rand15_open": sample_rand15_open}

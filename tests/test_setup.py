@@ -16,9 +16,14 @@ def test_environment_yml_matches_pyproject():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     wanted = {_normalise(s) for s in project["dependencies"] + project["optional-dependencies"]["test"]}
     conda = set()
-    in_pip = False
+    in_pip = in_dependencies = False
     for line in (ROOT / "environment.yml").read_text().splitlines():
         stripped = line.split("#")[0].strip()
+        if stripped == "dependencies:":
+            in_dependencies = True
+            continue
+        if not in_dependencies:
+            continue
         if stripped == "- pip:":
             in_pip = True
             continue

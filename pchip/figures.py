@@ -1,0 +1,254 @@
+"""Figures 1-6 of the paper, reconstructed from their captions.
+
+The paper's figures are not in its text, only their captions and the
+descriptions of Section I; the data below are our choice, made so that each
+figure shows exactly what its caption claims (tests/test_figures.py asserts
+each claim on the plotted data).  Every function returns ``(fig, data)``.
+
+* Figs. 1-3: two breakpoint sets, each a planar path whose horizontal and
+  vertical coordinates are interpolated separately over the key index u
+  (the paper's "separate interpolation along the horizontal axis"), by the
+  regular (left), harmonic (middle) and harmonic + monotonic (right) rules.
+* Fig. 4: regular cubic Hermite (dotted) versus LPCHIP (solid) through six
+  breakpoints of 3.146^x, x = 0..5, with the experienced zoom speed
+  d log10(y)/dx beside it.
+* Fig. 5: PCHIP (dotted) versus LPCHIP (solid) in a dynamic zoom whose
+  exponent rate changes from key to key; the point (2, 10^2) labelled.
+* Fig. 6: PCHIP versus LPCHIP for 10^(16x), x = 0..16; points (4, 10^64)
+  and (16, 10^256) labelled.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .spline import Spline  # noqa: E402
+
+STYLE = Path(__file__).with_name("pchip.mplstyle")
+RULES = (("regular", "Regular"), ("harmonic", "Harmonic"), ("monotone", "Harmonic and monotonic"))
+COLOURS = ("#1f5fa8", "#c0392b")
+SAMPLES_PER_SEGMENT = 200
+
+#: Figs. 1-3: two breakpoint sets each, as (horizontal, vertical) keys.
+BREAKPOINTS = {
+    # Fig. 1: the regular rule overshoots between the 2nd and 3rd keys.
+    1: (([0.0, 1.0, 2.0, 3.0, 4.0], [0.0, 1.0, 0.9, 2.0, 2.2]),
+        ([0.0, 1.1, 2.0, 3.2, 4.0], [2.8, 1.3, 1.1, 0.3, 0.0])),
+    # Fig. 2: neighbouring differences change sign; harmonic alone fails.
+    2: (([0.0, 1.0, 2.0, 3.0, 4.0], [0.0, 1.0, 0.2, 1.6, 1.4]),
+        ([0.0, 1.0, 2.2, 3.0, 4.0], [-1.0, -0.2, -1.2, -0.4, -1.3])),
+    # Fig. 3: increasing keys, 2nd slightly below 3rd; regular still overshoots.
+    3: (([0.0, 1.0, 2.0, 3.0, 4.0], [0.0, 1.5, 1.6, 3.0, 3.3]),
+        ([0.0, 1.0, 2.0, 3.0, 4.0], [-1.0, 0.3, 0.45, 0.6, 2.2])),
+}
+
+#: Fig. 5: log10 of the breakpoints of the dynamic zoom (x = 0..5).
+DYNAMIC_ZOOM_LOG10 = [0.0, 0.5, 2.0, 2.5, 5.0, 5.5]
+
+
+def _dense(n_keys):
+    return np.linspace(0.0, n_keys - 1.0, SAMPLES_PER_SEGMENT * (n_keys - 1) + 1)
+
+
+def path_figure(number):
+    """Figs. 1-3: both breakpoint sets under the three tangent rules."""
+    sets = BREAKPOINTS[number]
+    data = {"sets": []}
+    with plt.style.context(STYLE):
+        fig, axes = plt.subplots(1, 3, figsize=(7.0, 2.3), sharex=True, sharey=True,
+                                 layout="constrained")
+        for i, (hx, vy) in enumerate(sets):
+            u = _dense(len(hx))
+            entry = {"horizontal": np.array(hx), "vertical": np.array(vy), "u": u}
+            for ax, (rule, title) in zip(axes, RULES):
+                px, py = Spline(hx, tangents=rule)(u), Spline(vy, tangents=rule)(u)
+                entry[rule] = (px, py)
+                ax.plot(px, py, color=COLOURS[i], label=f"set {i + 1}")
+                ax.plot(hx, vy, "o", color=COLOURS[i], markerfacecolor="white",
+                        markeredgewidth=1.0, zorder=3)
+                ax.set_title(title)
+            data["sets"].append(entry)
+        for ax in axes:
+            ax.set_xlabel("horizontal position")
+        axes[0].set_ylabel("vertical position")
+        axes[0].legend(loc="upper left")
+    return fig, data
+
+
+def _regular_curve(base, ends, scale, n_keys=6):
+    from .hermite import hermite, hermite_derivative
+    v = base ** np.arange(float(n_keys))
+    d = np.diff(v)
+    m = np.empty(n_keys)
+    m[1:-1] = scale * 0.5 * (d[:-1] + d[1:])
+    if ends == "repeat":
+        m[0], m[-1] = scale * 0.5 * d[0], scale * 0.5 * d[-1]
+    elif ends == "one-sided":
+        m[0], m[-1] = d[0], d[-1]
+    elif ends == "zero":
+        m[0] = m[-1] = 0.0
+    elif ends == "quadratic":
+        m[0] = (-3 * v[0] + 4 * v[1] - v[2]) / 2
+        m[-1] = (3 * v[-1] - 4 * v[-2] + v[-3]) / 2
+    t = np.linspace(0.0, 1.0, 4001)
+    k = np.arange(n_keys - 1)[:, None]
+    y = hermite(v[k], v[k + 1], m[k], m[k + 1], t)
+    dy = hermite_derivative(v[k], v[k + 1], m[k], m[k + 1], t)
+    return y, dy
+
+
+ZOOM_CRITERIA = {
+    "value <= 0 (log undefined)": lambda y, dy, v: bool((y <= 0).any()),
+    "zoom reverses (dy/dx < 0)": lambda y, dy, v: bool((dy < 0).any()),
+    "overshoots a segment's range": lambda y, dy, v: bool(
+        ((y < v[:-1, None] * (1 - 1e-12)) | (y > v[1:, None] * (1 + 1e-12))).any()),
+}
+ZOOM_TANGENTS = {"mean (d_{k-1}+d_k)/2": 1.0, "sum d_{k-1}+d_k": 2.0}
+ZOOM_ENDS = ("repeat", "one-sided", "zero", "quadratic")
+
+
+def zoom_thresholds():
+    """The largest base with three decimals before the regular interpolant of
+    six breakpoints b^x 'causes a singularity', under each natural reading.
+
+    Rows: (tangent rule, end condition, criterion, largest safe base).  Found
+    by bisection over b in [1.001, 12] in steps of 0.001 (each criterion is
+    monotone in b over that range, which the scan checks at its end points).
+    """
+    rows = []
+    grid = np.round(np.arange(1.001, 12.0005, 0.001), 3)
+    for tname, scale in ZOOM_TANGENTS.items():
+        for ends in ZOOM_ENDS:
+            for cname, crit in ZOOM_CRITERIA.items():
+                def bad(b):
+                    y, dy = _regular_curve(b, ends, scale)
+                    return crit(y, dy, b ** np.arange(6.0))
+                lo, hi = 0, grid.size - 1
+                if not bad(grid[hi]):
+                    rows.append((tname, ends, cname, None))
+                    continue
+                if bad(grid[lo]):
+                    rows.append((tname, ends, cname, float("nan")))
+                    continue
+                while hi - lo > 1:
+                    mid = (lo + hi) // 2
+                    lo, hi = (lo, mid) if bad(grid[mid]) else (mid, hi)
+                rows.append((tname, ends, cname, float(grid[lo])))
+    return rows
+
+
+def _zoom_figure(x_keys, y_keys, dotted, dotted_label, points, title, figsize=(7.0, 2.6),
+                 yticks=None, speed_log=False):
+    """Value (log axis) and experienced zoom speed of a dotted curve vs LPCHIP."""
+    u = _dense(len(y_keys))
+    lp = Spline(y_keys, log=True)
+    curves = {"LPCHIP": lp(u), dotted_label: dotted(u)}
+    x = np.interp(u, np.arange(len(x_keys)), x_keys)
+    data = {"x": x, "x_keys": np.asarray(x_keys), "y_keys": np.asarray(y_keys), "curves": curves,
+            "speed": {}}
+    with plt.style.context(STYLE):
+        fig, (ax, ax2) = plt.subplots(1, 2, figsize=figsize, layout="constrained")
+        for name, y, style in ((dotted_label, curves[dotted_label], ":"), ("LPCHIP", curves["LPCHIP"], "-")):
+            colour = COLOURS[0] if name == "LPCHIP" else COLOURS[1]
+            with np.errstate(all="ignore"):
+                logy = np.where(y > 0, np.log10(np.where(y > 0, y, 1.0)), np.nan)
+            speed = np.gradient(logy, x)
+            data["speed"][name] = speed
+            ax.plot(x, y, style, color=colour, label=name, linewidth=1.6 if style == ":" else 1.3)
+            ax2.plot(x, speed, style, color=colour, label=name, linewidth=1.6 if style == ":" else 1.3)
+        ax.plot(x_keys, y_keys, "o", color="black", markerfacecolor="white", markeredgewidth=0.9,
+                zorder=3, label="breakpoints")
+        ax.set_yscale("log")
+        for px, py, text in points:
+            ax.annotate(text, (px, py), xytext=(6, -10), textcoords="offset points", fontsize=7)
+            ax.plot([px], [py], "o", color="black", markersize=3.5, zorder=4)
+        ax.set_title(title)
+        if yticks is not None:
+            ax.set_yticks(yticks)
+            ax.minorticks_off()
+        if speed_log:
+            ax2.set_yscale("log")
+            ax2.set_ylim(0.5, 1e4)
+        ax.set_xlabel("x")
+        ax.set_ylabel("zoom (log scale)")
+        ax.legend(loc="upper left")
+        ax2.set_xlabel("x")
+        ax2.set_ylabel(r"zoom speed $d\,\log_{10}(\mathrm{zoom})/dx$")
+        ax2.set_title("experienced zoom speed")
+        ax2.legend(loc="best")
+    return fig, data
+
+
+def fig4(base=3.146):
+    """Regular cubic Hermite (dotted) vs LPCHIP (solid), six breakpoints base^x."""
+    x_keys = np.arange(6.0)
+    y_keys = base ** x_keys
+    regular = Spline(y_keys, tangents="regular")
+    return _zoom_figure(x_keys, y_keys, regular, "regular", [],
+                        f"regular vs LPCHIP, six breakpoints {base}$^x$")
+
+
+def fig5():
+    """PCHIP (dotted) vs LPCHIP (solid) in a dynamic exponential zoom."""
+    x_keys = np.arange(float(len(DYNAMIC_ZOOM_LOG10)))
+    y_keys = 10.0 ** np.array(DYNAMIC_ZOOM_LOG10)
+    return _zoom_figure(x_keys, y_keys, Spline(y_keys), "PCHIP", [(2.0, 1e2, r"(2, 10$^2$)")],
+                        "PCHIP vs LPCHIP, dynamic exponential zoom")
+
+
+def fig6():
+    """PCHIP vs LPCHIP for 10^(16x), x = 0..16 (values up to 10^256)."""
+    x_keys = np.arange(17.0)
+    y_keys = 10.0 ** (16.0 * x_keys)
+    return _zoom_figure(x_keys, y_keys, Spline(y_keys), "PCHIP",
+                        [(4.0, 1e64, r"(4, 10$^{64}$)"), (16.0, 1e256, r"(16, 10$^{256}$)")],
+                        r"PCHIP vs LPCHIP, large-scale zoom 10$^{16x}$",
+                        yticks=[1e0, 1e64, 1e128, 1e192, 1e256], speed_log=True)
+
+
+FIGURES = {
+    "fig1": lambda: path_figure(1),
+    "fig2": lambda: path_figure(2),
+    "fig3": lambda: path_figure(3),
+    "fig4": fig4,
+    "fig5": fig5,
+    "fig6": fig6,
+}
+
+
+def save(fig, stem):
+    """Write ``stem``.png and ``stem``.pdf deterministically (no dates), atomically."""
+    stem = Path(stem)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    meta = {"png": {"Software": None}, "pdf": {"CreationDate": None, "ModDate": None, "Producer": None,
+                                                "Creator": None}}
+    written = []
+    for ext in ("png", "pdf"):
+        fd, tmp = tempfile.mkstemp(suffix="." + ext, dir=stem.parent)
+        os.close(fd)
+        with plt.style.context(STYLE):
+            fig.savefig(tmp, format=ext, metadata=meta[ext])
+        os.replace(tmp, stem.with_suffix("." + ext))
+        written.append(stem.with_suffix("." + ext))
+    plt.close(fig)
+    return written
+
+
+def write_all(out_dir, progress=False):
+    """Regenerate fig1..fig6 (.png and .pdf) in ``out_dir``; returns the paths."""
+    out = []
+    items = list(FIGURES.items())
+    if progress:
+        from tqdm.auto import tqdm
+        items = tqdm(items, desc="figures", leave=False)
+    for name, make in items:
+        fig, _ = make()
+        out += save(fig, Path(out_dir) / name)
+    return out

@@ -1,0 +1,113 @@
+"""The JAX backend: the project's inverse PCHIP and the paper's two solvers.
+
+Importing this module enables 64-bit floats in JAX
+(``jax.config.update("jax_enable_x64", True)``) before any array is made:
+every function here is float64 by design, and JAX would otherwise silently
+compute in float32.  Import it before creating JAX arrays of your own.
+
+* :func:`inverse` -- the same solver as :func:`pchip.inverse` (one source,
+  :func:`pchip.inverse.solve`, traced with ``jax.numpy``), jit-compiled,
+  vmap-able, and differentiable: a ``custom_jvp`` applies the implicit
+  function theorem to P(t; x0..x3) = y, so dt/dy = 1 / P'(t) and
+  dt/dx_i = -(dP/dx_i) / P'(t).  Where y is clamped (outside the segment) or
+  x1 == x2, the derivatives are 0.
+* :func:`inverse_hermite` -- the per-segment inverse from end values and
+  tangents, used by :meth:`pchip.Spline.inverse` with ``backend="jax"``.
+* :func:`paper_newton` and :func:`paper_poly3` -- the paper's InvPCHIP
+  (Eqs. 10-11, a ``while_loop`` per call) and InvPCHIP_Poly3 (Fig. 11), for
+  the compiled scalar timing of Section III.
+"""
+from __future__ import annotations
+
+import functools
+
+import jax
+
+jax.config.update("jax_enable_x64", True)
+
+import jax.numpy as jnp  # noqa: E402
+from jax import lax  # noqa: E402
+
+from . import paper as _paper  # noqa: E402
+from .hermite import hermite, hermite_derivative  # noqa: E402
+from .inverse import solve, solve_hermite  # noqa: E402
+
+
+def _tangent(d_prev, d_next):
+    """Threshold-free monotone harmonic tangent (the solver's rule)."""
+    same = (d_prev * d_next) > 0
+    safe = jnp.where(same, d_prev + d_next, 1.0)
+    return jnp.where(same, 2.0 * d_prev * d_next / safe, 0.0)
+
+
+def pchip_value(x0, x1, x2, x3, t):
+    """PCHIP with the solver's (threshold-free) tangents, differentiable."""
+    m1 = _tangent(x1 - x0, x2 - x1)
+    m2 = _tangent(x2 - x1, x3 - x2)
+    return hermite(x1, x2, m1, m2, t)
+
+
+@functools.partial(jax.custom_jvp, nondiff_argnums=(5,))
+def _inverse(x0, x1, x2, x3, y, method):
+    return solve(jnp, x0, x1, x2, x3, y, method=method)
+
+
+@_inverse.defjvp
+def _inverse_jvp(method, primals, tangents):
+    x0, x1, x2, x3, y = primals
+    dx0, dx1, dx2, dx3, dy = tangents
+    t = _inverse(x0, x1, x2, x3, y, method)
+    value = functools.partial(pchip_value, t=t)
+    _, dP = jax.jvp(value, (x0, x1, x2, x3), (dx0, dx1, dx2, dx3))
+    m1 = _tangent(x1 - x0, x2 - x1)
+    m2 = _tangent(x2 - x1, x3 - x2)
+    slope = hermite_derivative(x1, x2, m1, m2, t)
+    lo, hi = jnp.minimum(x1, x2), jnp.maximum(x1, x2)
+    inside = (y > lo) & (y < hi)
+    dt = jnp.where(inside, (dy - dP) / jnp.where(inside, slope, 1.0), 0.0)
+    return t, dt
+
+
+@functools.partial(jax.jit, static_argnames="method")
+def inverse(x0, x1, x2, x3, y, method="fast"):
+    """Inverse PCHIP in JAX (float64): see :func:`pchip.inverse` and the module docstring."""
+    args = jnp.broadcast_arrays(*(jnp.asarray(a, dtype=jnp.float64) for a in (x0, x1, x2, x3, y)))
+    return _inverse(*args, method)
+
+
+@functools.partial(jax.jit, static_argnames="method")
+def inverse_hermite(x1, x2, m1, m2, y, method="fast"):
+    """Inverse of monotone Hermite segments from their end values and tangents."""
+    args = jnp.broadcast_arrays(*(jnp.asarray(a, dtype=jnp.float64) for a in (x1, x2, m1, m2, y)))
+    return solve_hermite(jnp, *args, method=method)
+
+
+def paper_poly3(x0, x1, x2, x3, y):
+    """Fig. 11 (InvPCHIP_Poly3) traced in JAX, from the mirror's own code."""
+    A, B, C, D = _paper._cubic_coefficients(x0, x1, x2, x3, y, xp=jnp)
+    t, _ = _paper._poly3(A, B, C, D, xp=jnp)
+    return jnp.clip(t, 0.0, 1.0)
+
+
+def paper_poly3_code(x0, x1, x2, x3, y):
+    """Poly3's branch code (see :func:`pchip.paper.poly3`) traced in JAX."""
+    A, B, C, D = _paper._cubic_coefficients(x0, x1, x2, x3, y, xp=jnp)
+    return _paper._poly3(A, B, C, D, xp=jnp)[1]
+
+
+def paper_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=_paper.NEWTON_MAX_ITER):
+    """Eqs. (10)-(11) for one segment, as a ``while_loop`` (a scalar call in C)."""
+    m1, m2 = _paper.tangents(x0, x1, x2, x3, xp=jnp)
+
+    def cond(state):
+        _, n, done = state
+        return (~done) & (n < max_iter)
+
+    def body(state):
+        t, n, _ = state
+        t_new, flat = _paper.newton_step(x1, x2, m1, m2, y, t, xp=jnp)
+        done = flat | (jnp.abs(t_new - t) < delta) | jnp.isnan(t_new)
+        return t_new, n + 1, done
+
+    t, _, _ = lax.while_loop(cond, body, (jnp.asarray(0.5, dtype=jnp.float64), 0, False))
+    return jnp.clip(t, 0.0, 1.0)
