@@ -54,6 +54,7 @@ def root_selection(distribution, samples, seed=0, progress=False):
         for v, c in zip(values, k):
             counts[int(v)] += int(c)
     solved = counts[1] + counts[2] + counts[3]
+    pair = counts[1] + counts[2]
     return {
         "samples": int(samples),
         "t1": 100.0 * counts[1] / solved,
@@ -61,6 +62,11 @@ def root_selection(distribution, samples, seed=0, progress=False):
         "t3": 100.0 * counts[3] / solved,
         "poly2": 100.0 * counts[0] / samples,
         "none": 100.0 * counts[-1] / samples,
+        # The paper's t1 and t2 sum to exactly 100 while t3 is "also selected":
+        # t1 and t2 as shares of the cases answered by t1 or t2.
+        "t1_of_t1_t2": 100.0 * counts[1] / pair,
+        "t2_of_t1_t2": 100.0 * counts[2] / pair,
+        "counts": {"t1": counts[1], "t2": counts[2], "t3": counts[3], "poly2": counts[0], "none": counts[-1]},
     }
 
 
@@ -110,7 +116,7 @@ def _newton_residual_stop(x, y, delta=1e-9, max_iter=paper.NEWTON_MAX_ITER):
 
 
 def _methods(dtype):
-    from .inverse import inverse
+    from .solver import inverse
     methods = {
         "analytic": _analytic,
         "newton": lambda x, y: paper._inv_pchip_newton(*x, y, delta=1e-9),
@@ -142,6 +148,9 @@ def robustness(distribution, samples, seed=0, inputs="uniform", dtype="float64",
     counts = {m: dict.fromkeys(THRESHOLDS, 0) for m in chosen}
     limits = np.array([float(s) for s in THRESHOLDS])
     flat = 0
+    # Where Newton's tail lives: eps > 1e-9 cases with t0 exactly 0 or 1, and of
+    # those, how many have a flat tangent at that end (a double root there).
+    tail = {"cases": 0, "t0_at_end": 0, "flat_tangent_at_t0": 0}
     sizes = _chunks(samples)
     with np.errstate(all="ignore"):
         for n in _progress(sizes, len(sizes), f"robustness/{distribution}", progress):
@@ -151,12 +160,23 @@ def robustness(distribution, samples, seed=0, inputs="uniform", dtype="float64",
             flat += int((~keep).sum())
             y = _forward(x, t0)
             for m in chosen:
-                eps = np.abs(table[m](x, y) - t0)[keep].astype(np.float64)
+                eps_all = np.abs(table[m](x, y) - t0).astype(np.float64)
+                eps = eps_all[keep]
                 above = (eps[:, None] > limits[None, :]).sum(axis=0)
                 for key, c in zip(THRESHOLDS, above):
                     counts[m][key] += int(c)
-    return {"samples": int(samples), "distribution": distribution, "inputs": inputs,
-            "dtype": dtype, "flat_segments": flat, **counts}
+                if m == "newton":
+                    bad = keep & (eps_all > 1e-9)
+                    m1, m2 = paper.tangents(*x)
+                    at0, at1 = bad & (t0 == 0), bad & (t0 == 1)
+                    tail["cases"] += int(bad.sum())
+                    tail["t0_at_end"] += int(at0.sum() + at1.sum())
+                    tail["flat_tangent_at_t0"] += int((at0 & (m1 == 0)).sum() + (at1 & (m2 == 0)).sum())
+    out = {"samples": int(samples), "distribution": distribution, "inputs": inputs,
+           "dtype": dtype, "flat_segments": flat, **counts}
+    if "newton" in chosen:
+        out["newton_tail"] = tail
+    return out
 
 
 #: The hypotheses for the robustness discrepancies (see results/REPORT.md).
@@ -177,6 +197,88 @@ def hypotheses(samples, seed=0, distribution="unordered", progress=False):
         r = robustness(distribution, samples, seed=seed, newton_residual=True,
                        methods=("analytic", "newton", "newton_delta_1e-8", "newton_residual_stop"),
                        progress=progress, **kwargs)
-        rows.append({"hypothesis": label, **kwargs, **{k: r[k] for k in (
-            "flat_segments", "analytic", "newton", "newton_delta_1e-8", "newton_residual_stop")}})
+        rows.append({"hypothesis": label, "samples": int(samples), **kwargs, **{k: r[k] for k in (
+            "flat_segments", "analytic", "newton", "newton_delta_1e-8", "newton_residual_stop",
+            "newton_tail")}})
     return rows
+
+
+# --- Beyond the paper: split eps into forward rounding and solver error --------
+
+SPLIT_METHODS = ("analytic", "newton", "fast", "accurate")
+QUANTILES = (50, 90, 99, 99.9)
+
+
+def _summary(values, in_ulps=True):
+    values = np.asarray(values, dtype=float)
+    out = {f"q{q:g}": float(np.percentile(values, q)) for q in QUANTILES}
+    out["max"] = float(values.max())
+    if in_ulps:
+        out["within_1_ulp"] = 100.0 * float(np.mean(values <= 1.0))
+    return out
+
+
+def ulp_condition(x, t_exact):
+    """How many ulps of t one ulp of y moves the root: spacing(y) / (P'(t) spacing(t))."""
+    from .hermite import hermite_derivative
+    m1, m2 = paper.tangents(*x)
+    y = paper.hermite(x[1], x[2], m1, m2, t_exact)
+    slope = np.abs(hermite_derivative(x[1], x[2], m1, m2, t_exact))
+    with np.errstate(all="ignore"):
+        return np.spacing(np.abs(y)) / (slope * np.spacing(np.maximum(t_exact, 2.0 ** -1022)))
+
+
+def error_split(distribution, samples, seed=0, progress=False):
+    """eps = |t - t0| split into |t* - t0| (forward rounding of y) and |t - t*|
+    (each solver's own error, in ulps of t*), t* the exact inverse of the double y.
+
+    Also locates the worst 1% of each method's cases: the share with a flat
+    end tangent (m1 = 0 or m2 = 0), a near-quadratic cubic (|A| < 1e-3 |x2 - x1|),
+    or t* within 0.01 of an end.  Returns the summaries and the raw arrays
+    (for the study's figures) under ``"arrays"``.
+    """
+    from . import reference
+    rng = np.random.default_rng(seed)
+    x, t0 = sample(distribution, samples, rng)
+    y = paper.pchip(*x, t0)
+    table = _methods("float64")
+    iterator = range(samples)
+    if progress:
+        from tqdm.auto import tqdm
+        iterator = tqdm(iterator, desc=f"mpmath/{distribution}", leave=False)
+    exact = np.empty(samples, dtype=object)
+    for i in iterator:
+        exact[i] = reference.inverse_exact(x[0, i], x[1, i], x[2, i], x[3, i], y[i])
+    t_exact = np.array([float(v) for v in exact])
+    forward = np.array([float(abs(v - reference._mpf(a))) for v, a in zip(exact, t0)])
+    m1, m2 = paper.tangents(*x)
+    A = paper._cubic_coefficients(*x, y)[0]
+    flat_end = (m1 == 0) | (m2 == 0)
+    near_quadratic = np.abs(A) < 1e-3 * np.abs(x[2] - x[1])
+    near_end = (t_exact < 0.01) | (t_exact > 0.99)
+    result = {"samples": int(samples), "distribution": distribution,
+              "forward_abs": _summary(forward, in_ulps=False), "methods": {}, "arrays": {
+                  "t_exact": t_exact, "condition": ulp_condition(x, t_exact)}}
+    n_worst = max(1, samples // 100)
+    for m in SPLIT_METHODS:
+        with np.errstate(all="ignore"):
+            t = table[m](x, y)
+        ulps = reference.ulp_errors(t, exact)
+        # The top 1% by error (ties broken by index, so the count is exact).
+        worst = np.zeros(samples, dtype=bool)
+        worst[np.argsort(-ulps, kind="stable")[:n_worst]] = True
+        result["methods"][m] = {
+            "ulps": _summary(ulps),
+            "eps_abs": _summary(np.abs(t - t0), in_ulps=False),
+            "worst_1pct": {
+                "cases": int(worst.sum()),
+                "flat_end_tangent": 100.0 * float(flat_end[worst].mean()),
+                "near_quadratic": 100.0 * float(near_quadratic[worst].mean()),
+                "t_near_end": 100.0 * float(near_end[worst].mean()),
+            },
+        }
+        result["arrays"][m] = ulps
+    result["population"] = {"flat_end_tangent": 100.0 * float(flat_end.mean()),
+                            "near_quadratic": 100.0 * float(near_quadratic.mean()),
+                            "t_near_end": 100.0 * float(near_end.mean())}
+    return result

@@ -252,3 +252,48 @@ def write_all(out_dir, progress=False):
         fig, _ = make()
         out += save(fig, Path(out_dir) / name)
     return out
+
+
+# --- Figures of the accuracy study (results/REPORT.md) -------------------------
+
+METHOD_LABELS = {"analytic": "paper: analytic (Poly3)", "newton": "paper: Newton",
+                 "fast": "this project: fast", "accurate": "this project: accurate"}
+METHOD_STYLES = {"analytic": ("#c0392b", "-"), "newton": ("#e67e22", "--"),
+                 "fast": ("#1f5fa8", "-."), "accurate": ("#27ae60", ":")}
+
+
+def ulp_histogram(splits):
+    """Cumulative distribution of |t - t*| in ulps, per method and distribution."""
+    with plt.style.context(STYLE):
+        fig, axes = plt.subplots(1, len(splits), figsize=(7.0, 2.6), sharey=True, layout="constrained")
+        for ax, (dist, split) in zip(np.atleast_1d(axes), splits.items()):
+            for m, (colour, style) in METHOD_STYLES.items():
+                ulps = np.sort(split["arrays"][m])
+                frac = 1.0 - np.arange(ulps.size) / ulps.size
+                ax.step(np.maximum(ulps, 0.5), frac, style, color=colour, where="post",
+                        label=f"{METHOD_LABELS[m]} (max {ulps[-1]:g} ulp)", linewidth=1.4)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlim(0.5, None)
+            ax.set_title(f"{dist} inputs ({split['samples']} cases)")
+            ax.set_xlabel(r"error $|t - t^*|$ in ulps of $t^*$ (0 drawn at 0.5)")
+        np.atleast_1d(axes)[0].set_ylabel("fraction of cases with error >= x")
+        for ax in np.atleast_1d(axes):
+            ax.legend(loc="upper right", fontsize=6)
+    return fig
+
+
+def error_vs_conditioning(splits, distribution="unordered"):
+    """Each method's error against the ulp condition number of the inverse."""
+    split = splits[distribution]
+    cond = split["arrays"]["condition"]
+    with plt.style.context(STYLE):
+        fig, axes = plt.subplots(1, 4, figsize=(7.0, 2.3), sharex=True, sharey=True, layout="constrained")
+        for ax, (m, (colour, _)) in zip(axes, METHOD_STYLES.items()):
+            err = np.maximum(split["arrays"][m], 0.1)
+            ax.loglog(cond, err, ".", color=colour, markersize=1.5, alpha=0.5, rasterized=True)
+            ax.axhline(1.0, color="black", linewidth=0.6)
+            ax.set_title(METHOD_LABELS[m])
+            ax.set_xlabel("ulp condition number")
+        axes[0].set_ylabel("error in ulps (0 drawn at 0.1)")
+    return fig

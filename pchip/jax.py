@@ -6,7 +6,7 @@ every function here is float64 by design, and JAX would otherwise silently
 compute in float32.  Import it before creating JAX arrays of your own.
 
 * :func:`inverse` -- the same solver as :func:`pchip.inverse` (one source,
-  :func:`pchip.inverse.solve`, traced with ``jax.numpy``), jit-compiled,
+  :func:`pchip.solver.solve`, traced with ``jax.numpy``), jit-compiled,
   vmap-able, and differentiable: a ``custom_jvp`` applies the implicit
   function theorem to P(t; x0..x3) = y, so dt/dy = 1 / P'(t) and
   dt/dx_i = -(dP/dx_i) / P'(t).  Where y is clamped (outside the segment) or
@@ -30,7 +30,7 @@ from jax import lax  # noqa: E402
 
 from . import paper as _paper  # noqa: E402
 from .hermite import hermite, hermite_derivative  # noqa: E402
-from .inverse import solve, solve_hermite  # noqa: E402
+from .solver import solve, solve_hermite  # noqa: E402
 
 
 def _tangent(d_prev, d_next):

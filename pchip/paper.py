@@ -5,7 +5,7 @@ operation for operation, in IEEE double precision, *including* its absolute
 thresholds (1e-20), its acceptance window for roots (|Im t| < 1e-7,
 -1e-7 <= Re t <= 1 + 1e-7) and its order of root selection (t2, t1, t3).
 Quirks are kept on purpose; the project's own solvers live in
-:mod:`pchip.inverse`.
+:mod:`pchip.solver`.
 
 All functions take Python floats (and return a float) or NumPy arrays that
 broadcast (and return an array), with the same result element by element.

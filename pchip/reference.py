@@ -10,7 +10,7 @@ locally with ``mp.workdps``; the global ``mp.dps`` is never touched.
 Tangent rule: monotone harmonic, m_k = 0 when d_{k-1} d_k <= 0.  With
 ``eps=PAPER_EPS`` the paper's absolute thresholds (|d|, |Delta| < 1e-20) are
 applied too; the default ``eps=0`` is the threshold-free rule of the
-project's solvers (:mod:`pchip.inverse`).  For ordinary data both agree.
+project's solvers (:mod:`pchip.solver`).  For ordinary data both agree.
 """
 from __future__ import annotations
 

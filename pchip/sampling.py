@@ -8,14 +8,16 @@ distributions reproduce its root-selection percentages (see
   Gives t1 / t2 / t3 = 3.9 / 96.0 / 0.07 % (paper: 4 / 96 / ~0.1).
 * ``"increasing"``: x_k the partial sums of four independent U(0, 1) steps,
   so x0 < x1 < x2 < x3, t0 ~ U(0, 1).
-  Gives 44.1 / 55.5 / 0.42 % (paper: 44 / 56 / ~0.4).  Sorting four
-  uniforms instead gives 46 / 53 / 0.8 %, further from the paper.
+  Gives 44.1 / 55.5 / 0.42 % (paper: 44 / 56 / ~0.4).
+* ``"sorted"``: four U(0, 1) sorted, the other natural way to draw increasing
+  keys; reported beside the others in results/REPORT.md (it is further from
+  the paper's numbers).
 """
 from __future__ import annotations
 
 import numpy as np
 
-DISTRIBUTIONS = ("unordered", "increasing")
+DISTRIBUTIONS = ("unordered", "increasing", "sorted")
 
 
 def _draw(distribution, n, uniform):
@@ -23,6 +25,8 @@ def _draw(distribution, n, uniform):
         x = uniform((4, n))
     elif distribution == "increasing":
         x = np.cumsum(uniform((4, n)), axis=0)
+    elif distribution == "sorted":
+        x = np.sort(uniform((4, n)), axis=0)
     else:
         raise ValueError(f"distribution must be one of {DISTRIBUTIONS}, got {distribution!r}")
     return x, uniform(n)

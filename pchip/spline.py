@@ -19,7 +19,7 @@
 
 Outside [u_first, u_last] the curve holds its end values.  ``inverse(y)``
 returns the u with s(u) = y (monotone keys and tangents only), by a segment
-search and the per-segment solver of :mod:`pchip.inverse`; y beyond the
+search and the per-segment solver of :mod:`pchip.solver`; y beyond the
 range clamps to the end knots, and on a plateau the first u is returned.
 """
 from __future__ import annotations
@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from .hermite import TANGENT_RULES, hermite
-from .inverse import METHODS, solve_hermite
+from .solver import METHODS, solve_hermite
 
 
 class Spline:
