@@ -39,14 +39,14 @@ SAMPLES_PER_SEGMENT = 200
 #: Figs. 1-3: two breakpoint sets each, as (horizontal, vertical) keys.
 BREAKPOINTS = {
     # Fig. 1: the regular rule overshoots between the 2nd and 3rd keys.
-    1: (([0.0, 1.0, 2.0, 3.0, 4.0], [0.0, 1.0, 0.9, 2.0, 2.2]),
-        ([0.0, 1.1, 2.0, 3.2, 4.0], [2.8, 1.3, 1.1, 0.3, 0.0])),
+    1: (([0.0, 1.0, 2.0, 3.0, 4.0], [0.0, 1.2, 1.3, 1.45, 2.2]),
+        ([0.0, 1.1, 2.0, 3.2, 4.0], [3.8, 2.3, 2.2, 2.1, 1.0])),
     # Fig. 2: neighbouring differences change sign; harmonic alone fails.
     2: (([0.0, 1.0, 2.0, 3.0, 4.0], [0.0, 1.0, 0.2, 1.6, 1.4]),
         ([0.0, 1.0, 2.2, 3.0, 4.0], [-1.0, -0.2, -1.2, -0.4, -1.3])),
     # Fig. 3: increasing keys, 2nd slightly below 3rd; regular still overshoots.
-    3: (([0.0, 1.0, 2.0, 3.0, 4.0], [0.0, 1.5, 1.6, 3.0, 3.3]),
-        ([0.0, 1.0, 2.0, 3.0, 4.0], [-1.0, 0.3, 0.45, 0.6, 2.2])),
+    3: (([0.0, 1.0, 2.0, 3.0, 4.0], [0.0, 1.5, 1.6, 1.8, 3.0]),
+        ([0.0, 1.0, 2.0, 3.0, 4.0], [-1.0, 0.5, 0.62, 0.8, 1.6])),
 }
 
 #: Fig. 5: log10 of the breakpoints of the dynamic zoom (x = 0..5).
@@ -55,6 +55,19 @@ DYNAMIC_ZOOM_LOG10 = [0.0, 0.5, 2.0, 2.5, 5.0, 5.5]
 
 def _dense(n_keys):
     return np.linspace(0.0, n_keys - 1.0, SAMPLES_PER_SEGMENT * (n_keys - 1) + 1)
+
+
+def excursion(curve, keys, u):
+    """Per segment, how far ``curve(u)`` leaves the range of its two keys (0 if never).
+
+    ``u`` are the parameters (key k at u = k) where the curve was evaluated.
+    """
+    keys = np.asarray(keys, dtype=float)
+    k = np.minimum(np.floor(u).astype(int), keys.size - 2)
+    lo = np.minimum(keys[k], keys[k + 1])
+    hi = np.maximum(keys[k], keys[k + 1])
+    out = np.maximum(np.maximum(lo - curve, curve - hi), 0.0)
+    return np.array([out[k == j].max() for j in range(keys.size - 1)])
 
 
 def path_figure(number):

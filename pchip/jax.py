@@ -31,6 +31,7 @@ from jax import lax  # noqa: E402
 from . import paper as _paper  # noqa: E402
 from .hermite import hermite, hermite_derivative  # noqa: E402
 from .solver import solve, solve_hermite  # noqa: E402
+from .spline import _inverse as _spline_inverse  # noqa: E402
 
 
 def _tangent(d_prev, d_next):
@@ -111,3 +112,11 @@ def paper_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=_paper.NEWTON_MAX_ITER)
 
     t, _, _ = lax.while_loop(cond, body, (jnp.asarray(0.5, dtype=jnp.float64), 0, False))
     return jnp.clip(t, 0.0, 1.0)
+
+
+@functools.partial(jax.jit, static_argnames=("method", "log", "uniform", "decreasing"))
+def spline_inverse(tables, y, method="accurate", log=False, uniform=True, decreasing=False):
+    """:meth:`pchip.Spline.inverse` in JAX (``backend="jax"``)."""
+    tables = tuple(jnp.asarray(a) for a in tables)
+    return _spline_inverse(jnp, tables, jnp.asarray(y, dtype=jnp.float64), method, log, uniform,
+                           decreasing)

@@ -55,6 +55,14 @@ def pchip_exact(x0, x1, x2, x3, t, dps=DEFAULT_DPS, eps=0.0):
         return +(x1m + t * (C + t * (B + t * A)))
 
 
+def derivative_exact(x0, x1, x2, x3, t, dps=DEFAULT_DPS, eps=0.0):
+    """dP/dt of the exact PCHIP at t (an mpf), for checking dt/dy = 1 / P'(t)."""
+    with mpmath.workdps(dps):
+        _, _, A, B, C = _segment(x0, x1, x2, x3, eps)
+        t = _mpf(t) if not isinstance(t, mpmath.mpf) else t
+        return +(C + t * (2 * B + 3 * A * t))
+
+
 def inverse_exact(x0, x1, x2, x3, y, dps=DEFAULT_DPS, eps=0.0):
     """The exact t in [0, 1] with PCHIP(t) = y, as an mpf (>= 40 digits).
 

@@ -95,27 +95,50 @@ class Spline:
         d = np.diff(self._keys)
         return self.tangents == "monotone" and (np.all(d >= 0) or np.all(d <= 0))
 
-    def inverse(self, y, method="accurate"):
-        """The u with s(u) = y, for arrays of y (see the module docstring)."""
+    def inverse(self, y, method="accurate", backend="numpy"):
+        """The u with s(u) = y, for arrays of y (see the module docstring).
+
+        ``method`` is the per-segment solver's ("accurate": within 1 ulp of the
+        segment's exact inverse; "fast").  ``backend="jax"`` runs the segment
+        search and the solver in JAX (float64) and returns a JAX array.
+        """
         if method not in METHODS:
             raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+        if backend not in ("numpy", "jax"):
+            raise ValueError(f"backend must be 'numpy' or 'jax', got {backend!r}")
         if not self.is_monotone():
             raise ValueError("inverse needs monotone keys and tangents='monotone'")
+        if backend == "jax":
+            from . import jax as pj
+            return pj.spline_inverse(self._inverse_tables(), y, method=method, log=self.log,
+                                     uniform=self.uniform, decreasing=self._decreasing())
         y = np.asarray(y, dtype=float)
         with np.errstate(all="ignore"):
-            w = np.log(y) if self.log else y
-        keys = self._keys
-        decreasing = keys[-1] < keys[0]
-        search_keys, target = (-keys, -w) if decreasing else (keys, w)
-        k = np.clip(np.searchsorted(search_keys, target, side="left") - 1, 0, keys.size - 2)
-        with np.errstate(all="ignore"):
-            t = solve_hermite(np, keys[k], keys[k + 1], self._m_left[k], self._m_right[k],
-                              w, method=method)
-        # Keep the first u of a plateau that spans the target.
-        t = np.where(keys[k] == keys[k + 1], 0.0, t)
-        u = self.knots[k] + self._h[k] * t if not self.uniform else self.knots[k] + t
-        u = np.where(np.isnan(w), np.nan, u)
+            u = _inverse(np, self._inverse_tables(), y, method, self.log, self.uniform,
+                         self._decreasing())
         return u if u.ndim else float(u)
+
+    def _decreasing(self):
+        return bool(self._keys[-1] < self._keys[0])
+
+    def _inverse_tables(self):
+        """(keys, search keys, left tangents, right tangents, knots, steps) for inversion."""
+        keys = self._keys
+        search = -keys if self._decreasing() else keys
+        return keys, search, self._m_left, self._m_right, self.knots, self._h
+
+
+def _inverse(xp, tables, y, method, log, uniform, decreasing):
+    """Segment search plus the per-segment inverse, in the array namespace ``xp``."""
+    keys, search, m_left, m_right, knots, h = tables
+    w = xp.log(y) if log else y
+    target = -w if decreasing else w
+    k = xp.clip(xp.searchsorted(search, target, side="left") - 1, 0, keys.shape[0] - 2)
+    t = solve_hermite(xp, keys[k], keys[k + 1], m_left[k], m_right[k], w, method=method)
+    # Keep the first u of a plateau that spans the target.
+    t = xp.where(keys[k] == keys[k + 1], 0.0, t)
+    u = knots[k] + t if uniform else knots[k] + h[k] * t
+    return xp.where(xp.isnan(w), xp.nan, u)
 
 
 def _uniform_tangents(keys, rule):

@@ -75,7 +75,12 @@ def run_listing(exe, mode, params, calls=None):
 
 
 def compiled_listing(calls, seed=0):
-    """ns per call of the paper's Newton and analytic inverse, compiled C++ loops."""
+    """ns per call of the paper's Newton and analytic inverse, compiled C++ loops.
+
+    None when no C++ compiler is installed (the report then says so).
+    """
+    if compiler() is None:
+        return None
     params = _parameters(seed)
     with tempfile.TemporaryDirectory() as tmp:
         exe = build_listing(tmp)
@@ -164,6 +169,9 @@ def timing(calls, jax_calls, batch=1_000_000, seed=0, progress=False):
         "accurate": batched(lambda *a: inv.inverse(*a, method="accurate"), batch, seed),
     }
     jax_batch = {name: batched(solvers[name], batch, seed, backend="jax") for name in solvers}
+    if compiled is None:  # no C++ compiler: fall back on the JAX scalar loop, and say so
+        compiled = {"newton": scalar["newton"], "analytic": scalar["analytic"],
+                    "compiler": "none found; JAX scalar loop", "flags": ""}
     return {
         "calls": int(calls),
         "parameter_sets": PARAMETER_SETS,
@@ -171,7 +179,7 @@ def timing(calls, jax_calls, batch=1_000_000, seed=0, progress=False):
         "analytic_ns_per_call": compiled["analytic"],
         "analytic_over_newton": compiled["analytic"] / compiled["newton"],
         "paper_analytic_over_newton": 2.0,
-        "compiler": f"{compiled['compiler']} {compiled['flags']}",
+        "compiler": f"{compiled['compiler']} {compiled['flags']}".strip(),
         "cpu_count": os.cpu_count(),
         "jax_scalar_calls": int(jax_calls),
         "jax_scalar_ns_per_call": scalar,

@@ -64,8 +64,12 @@ def test_inverse_round_trip(steps, fraction):
     v = np.cumsum(np.array(steps) + 0.01)
     s = Spline(v)
     u = fraction * (v.size - 1)
-    assert s(s.inverse(s(u))) == pytest.approx(s(u), rel=1e-12, abs=1e-12)
-    assert s.inverse(s(u)) == pytest.approx(u, abs=1e-7)
+    back = s.inverse(s(u))
+    assert s(back) == pytest.approx(s(u), rel=1e-12, abs=1e-12)
+    # u itself is recovered where the curve is not flat (conditioning)
+    slope = (s(u + 1e-6) - s(u - 1e-6)) / 2e-6
+    if slope > 1e-3:
+        assert back == pytest.approx(u, abs=1e-9)
 
 
 def test_inverse_arrays_keys_and_clamping():

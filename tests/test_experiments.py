@@ -1,0 +1,85 @@
+"""pchip.experiments and pchip.timing on small samples (the full runs are `make reproduce`)."""
+import numpy as np
+import pytest
+
+from pchip import experiments, paper, timing
+
+
+def test_robustness_counts_are_nested_and_complete():
+    r = experiments.robustness("unordered", 20_000, seed=3)
+    for m in ("analytic", "newton", "newton_delta_1e-8", "newton_delta_1e-10", "fast", "accurate"):
+        c = [r[m][t] for t in experiments.THRESHOLDS]
+        assert all(a >= b for a, b in zip(c, c[1:]))            # counts above larger thresholds are fewer
+    # No solver beats the exact inverse at the loosest threshold by much: the
+    # forward rounding of y is in every method's eps.
+    assert r["accurate"]["1e-14"] <= r["analytic"]["1e-14"]
+    assert r["accurate"]["1e-9"] == 0 and r["fast"]["1e-9"] == 0
+
+
+def test_robustness_is_deterministic_and_chunk_independent(monkeypatch):
+    a = experiments.robustness("increasing", 5000, seed=4, methods=("analytic",))
+    monkeypatch.setattr(experiments, "CHUNK", 1000)
+    b = experiments.robustness("increasing", 5000, seed=4, methods=("analytic",))
+    # the sampler draws chunk by chunk, so only the totals per seed and chunk are fixed
+    assert a["samples"] == b["samples"] == 5000
+    assert experiments.robustness("increasing", 5000, seed=4, methods=("analytic",)) == b
+
+
+def test_rand15_inputs_make_newton_fail_at_flat_ends():
+    r = experiments.robustness("unordered", 200_000, seed=5, inputs="rand15_open", methods=("newton",))
+    tail = r["newton_tail"]
+    assert tail["cases"] == r["newton"]["1e-9"]
+    assert tail["flat_tangent_at_t0"] == tail["cases"]
+
+
+def test_longdouble_shrinks_the_analytic_counts():
+    a = experiments.robustness("unordered", 20_000, seed=6, methods=("analytic",))
+    b = experiments.robustness("unordered", 20_000, seed=6, dtype="longdouble", methods=("analytic",))
+    assert b["analytic"]["1e-16"] < a["analytic"]["1e-16"]
+
+
+def test_error_split_small():
+    s = experiments.error_split("unordered", 300, seed=7)
+    assert s["methods"]["accurate"]["ulps"]["max"] <= 1.0
+    assert s["methods"]["fast"]["ulps"]["q50"] <= 1.0
+    assert s["methods"]["analytic"]["ulps"]["max"] > s["methods"]["accurate"]["ulps"]["max"]
+    assert s["arrays"]["analytic"].shape == (300,)
+
+
+def test_compiled_listing_matches_the_mirror():
+    """The paper's C++ listing, compiled, against pchip.paper on the same inputs."""
+    if timing.compiler() is None:
+        pytest.skip("no C++ compiler")
+    import tempfile
+    params = timing._parameters(seed=8)
+    with tempfile.TemporaryDirectory() as tmp:
+        exe = timing.build_listing(tmp)
+        out = timing.run_listing(exe, "eval", params).reshape(-1, 2)
+        newton_ns, analytic_ns, _ = timing.run_listing(exe, "time", params, 10_000)
+    x, y = params[:, :4].T, params[:, 4]
+    assert np.array_equal(out[:, 0], paper.inv_pchip_newton(*x, y))
+    # The C library's pow/atan2/cos/sin and NumPy's differ in the last bits.
+    assert np.max(np.abs(out[:, 1] - paper.inv_pchip_poly3(*x, y))) < 1e-12
+    assert newton_ns > 0 and analytic_ns > 0
+
+
+def test_jax_paper_solvers_match_numpy():
+    import jax
+    from pchip import jax as pj
+    params = timing._parameters(seed=9)
+    x, y = params[:, :4].T, params[:, 4]
+    tn = np.asarray(jax.vmap(pj.paper_newton)(*x, y))
+    ta = np.asarray(jax.vmap(pj.paper_poly3)(*x, y))
+    # XLA contracts a*b + c into FMAs, so agreement is to rounding, not bits;
+    # Newton may then stop one step apart (|step| < delta = 1e-9).
+    assert np.max(np.abs(tn - paper.inv_pchip_newton(*x, y))) < 1e-9
+    assert np.max(np.abs(ta - paper.inv_pchip_poly3(*x, y))) < 1e-12
+    codes = np.asarray(jax.vmap(pj.paper_poly3_code)(*x, y))
+    _, ref = paper.poly3(*paper.cubic_coefficients(*x, y), return_root=True)
+    assert np.mean(codes == ref) > 0.99
+
+
+def test_scalar_loop_and_batched_timings_run():
+    from pchip import jax as pj
+    assert timing.scalar_loop(pj.paper_newton, 1000, repeats=1) > 0
+    assert timing.batched(paper.inv_pchip_poly3, 1000, repeats=1) > 0

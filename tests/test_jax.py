@@ -1,0 +1,79 @@
+"""pchip.jax: the same solver in JAX, jit/vmap, and its implicit derivatives."""
+import mpmath
+import numpy as np
+import pytest
+
+import jax
+import jax.numpy as jnp
+
+from pchip import Spline, inverse, paper, reference
+from pchip import jax as pj
+from pchip.sampling import sample
+
+
+def test_x64_is_enabled():
+    assert jnp.asarray(1.0).dtype == jnp.float64
+
+
+@pytest.mark.parametrize("method", ["fast", "accurate"])
+def test_matches_numpy(method):
+    x, t0 = sample("unordered", 5000, np.random.default_rng(0))
+    y = paper.pchip(*x, t0)
+    a = np.asarray(pj.inverse(*x, y, method=method))
+    b = inverse(*x, y, method=method)
+    if method == "accurate":
+        assert np.array_equal(a, b)        # both certified: the same double
+    else:
+        assert np.max(np.abs(a - b) / np.spacing(b)) <= 16   # XLA's FMA contraction
+
+
+def test_accurate_jax_against_mpmath():
+    x, t0 = sample("increasing", 300, np.random.default_rng(1))
+    y = paper.pchip(*x, t0)
+    t = np.asarray(pj.inverse(*x, y, method="accurate"))
+    exact = reference.inverse_exact_array(*x, y)
+    assert reference.ulp_errors(t, exact).max() <= 1.0
+
+
+def test_conventions_and_vmap():
+    assert float(pj.inverse(0.0, 1.0, 1.0, 2.0, 1.0)) == 0.5
+    assert np.isnan(float(pj.inverse(0.0, 1.0, 2.0, 3.0, np.nan)))
+    f = jax.vmap(lambda y: pj.inverse(0.0, 1.0, 3.0, 4.0, y))
+    assert f(jnp.linspace(0.0, 5.0, 7)).shape == (7,)
+
+
+def test_gradients_against_finite_differences():
+    x = np.array([0.2, 0.9, 1.7, 2.1])
+    y = 1.3
+    g = jax.grad(lambda *a: pj.inverse(*a, method="accurate"), argnums=(0, 1, 2, 3, 4))(*x, y)
+    h = 1e-6
+    for i in range(5):
+        args = list(x) + [y]
+        up, down = list(args), list(args)
+        up[i] += h
+        down[i] -= h
+        fd = (inverse(*up, method="accurate") - inverse(*down, method="accurate")) / (2 * h)
+        assert float(g[i]) == pytest.approx(fd, rel=1e-6, abs=1e-9)
+
+
+def test_dt_dy_against_mpmath():
+    x = (0.1, 0.5, 1.4, 1.6)
+    y = 0.8
+    g = float(jax.grad(lambda yy: pj.inverse(*x, yy, method="accurate"))(y))
+    with mpmath.workdps(50):
+        t = reference.inverse_exact(*x, y)
+        slope = reference.derivative_exact(*x, t)     # dt/dy = 1 / P'(t*)
+        expected = float(1 / slope)
+    assert g == pytest.approx(expected, rel=1e-12)
+
+
+def test_gradient_zero_when_clamped():
+    assert float(jax.grad(lambda y: pj.inverse(0.0, 1.0, 2.0, 3.0, y))(5.0)) == 0.0
+
+
+def test_spline_inverse_jax_backend():
+    s = Spline(np.cumsum([0.0, 1.0, 0.5, 2.0, 0.1, 3.0]))
+    q = np.linspace(0, 5, 41)
+    y = s(q)
+    a = np.asarray(s.inverse(y, backend="jax"))
+    assert np.array_equal(a, s.inverse(y))
