@@ -18,6 +18,8 @@ commands:
               (results/ and figures/; --quick for a run of about a minute)
   figures     draw Figures 1-6 only (figures/fig1.png ... fig6.pdf)
   camera      sample a keyframed target camera at a frame rate (CSV, plots)
+  shard       root selection and robustness counts on every local JAX device
+              (the billion-sample scale-out; GPUs or many CPU devices)
 
 Run "python -m pchip COMMAND --help" for the options of a command.
 """
@@ -41,6 +43,15 @@ def _figures(args):
     out = Path(args.out) if args.out else Path(__file__).resolve().parents[1] / "figures"
     for path in figures.write_all(out):
         print(path)
+
+
+def _shard(args):
+    import json
+    from . import sharded
+    if args.samples < 1:
+        raise CommandError("--samples must be a positive integer")
+    result = sharded.counts(args.distribution, args.samples, seed=args.seed, batch=args.batch)
+    print(json.dumps(result, indent=1))
 
 
 def _camera(args):
@@ -68,6 +79,17 @@ def build_parser():
     p.add_argument("--out", metavar="DIR", help="output directory (default: the repository's figures/)")
     p.set_defaults(func=_figures)
 
+    p = sub.add_parser("shard", help="Section III counts sharded over all local JAX devices",
+                       description="Root-selection percentages and robustness counts of Eq. (26), "
+                                   "drawn with jax.random on every local device (shard_map) and summed. "
+                                   "For several CPU devices set "
+                                   "XLA_FLAGS=--xla_force_host_platform_device_count=N.")
+    p.add_argument("--samples", type=int, default=1_000_000_000, help="cases (default 1e9)")
+    p.add_argument("--distribution", choices=("unordered", "increasing"), default="unordered")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--batch", type=int, default=1 << 20, help="cases per device per step")
+    p.set_defaults(func=_shard)
+
     p = sub.add_parser("camera", help="sample a keyframed camera path at a frame rate",
                        description="Read KEYS.json, invert the time channel by inverse PCHIP and write "
                                    "one CSV row per frame; optionally plot the path.")
@@ -75,7 +97,9 @@ def build_parser():
                                                      '"target": [x, y, z], "roll": deg, "scale": s}, ...]}')
     p.add_argument("--fps", type=float, default=24.0, help="frames per second (default 24)")
     p.add_argument("-o", "--output", metavar="FRAMES.csv", help="write the frames here (default: stdout)")
-    p.add_argument("--plot", metavar="PATH.png", help="also draw the path, time warp and zoom speed")
+    p.add_argument("--plot", metavar="PATH.png", help="also draw the path, time warp and zoom speed "
+                                                       "(PATH.png and PATH.pdf)")
+    p.add_argument("--animate", metavar="ZOOM.gif", help="also write a GIF of the zoom (scale channel)")
     p.set_defaults(func=_camera)
     return parser
 

@@ -62,22 +62,22 @@ def dd_mul(a, b):
     return quick_two_sum(p, e)
 
 
-def dd_mul_d(a, b):
-    """(hi, lo) * double."""
-    p, e = two_prod(a[0], b)
+def dd_mul_d(a, b, b_split=None):
+    """(hi, lo) * double; ``b_split = split(b)`` may be passed when b is reused."""
+    p = a[0] * b
+    ah, al = split(a[0])
+    bh, bl = split(b) if b_split is None else b_split
+    e = ((ah * bh - p) + ah * bl + al * bh) + al * bl
     e = e + a[1] * b
     return quick_two_sum(p, e)
 
 
 def dd_div(a, b):
-    """(hi, lo) / (hi, lo), by one correction of the double quotient."""
+    """(hi, lo) / (hi, lo), by one correction of the double quotient (~2^-104 relative)."""
     q1 = a[0] / b[0]
     r = dd_add(a, dd_mul_d(b, -q1))
     q2 = r[0] / b[0]
-    r = dd_add(r, dd_mul_d(b, -q2))
-    q3 = r[0] / b[0]
-    s, e = quick_two_sum(q1, q2)
-    return dd_add((s, e), (q3, 0.0 * q3))
+    return quick_two_sum(q1, q2)
 
 
 def dd_scale(a, k):

@@ -110,7 +110,11 @@ def paper_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=_paper.NEWTON_MAX_ITER)
         done = flat | (jnp.abs(t_new - t) < delta) | jnp.isnan(t_new)
         return t_new, n + 1, done
 
-    t, _, _ = lax.while_loop(cond, body, (jnp.asarray(0.5, dtype=jnp.float64), 0, False))
+    # The initial state derives from y so that it carries y's sharding type
+    # (under shard_map a constant would not match the loop's output).
+    y = jnp.asarray(y, dtype=jnp.float64)
+    t0 = jnp.full_like(y, 0.5)
+    t, _, _ = lax.while_loop(cond, body, (t0, 0, jnp.zeros_like(y, dtype=bool)))
     return jnp.clip(t, 0.0, 1.0)
 
 

@@ -19,7 +19,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from . import experiments, figures, report, timing
+from . import camera, experiments, figures, report, timing
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -66,11 +66,28 @@ def section3(scale, progress=True):
             }, splits
 
 
+#: The camera examples drawn by ``reproduce`` (examples/*.json -> figures/camera_*).
+CAMERA_EXAMPLES = {"flythrough": 24, "zoom_1e-16_to_1e26": 12}
+
+
+def camera_figures(figures_dir):
+    """Plots of the example camera paths and the GIF of the zoom."""
+    written = []
+    for name, fps in CAMERA_EXAMPLES.items():
+        path = camera.CameraPath(camera.load_keyframes(ROOT / "examples" / f"{name}.json"))
+        stem = Path(figures_dir) / f"camera_{name}"
+        written += figures.save(camera.plot(path, fps), stem)
+    zoom = camera.CameraPath(camera.load_keyframes(ROOT / "examples" / "zoom_1e-16_to_1e26.json"))
+    written.append(camera.animate(zoom, 12, Path(figures_dir) / "camera_zoom.gif"))
+    return written
+
+
 def run(scale="full", results_dir=None, figures_dir=None, progress=True):
     """Every experiment and figure; returns the paths written."""
     results_dir = Path(results_dir or ROOT / "results")
     figures_dir = Path(figures_dir or ROOT / "figures")
     written = figures.write_all(figures_dir, progress=progress)
+    written += camera_figures(figures_dir)
     data, splits = section3(scale, progress=progress)
     written += figures.save(figures.ulp_histogram(splits), figures_dir / "study_ulp_histogram")
     written += figures.save(figures.error_vs_conditioning(splits), figures_dir / "study_error_vs_conditioning")

@@ -86,7 +86,8 @@ class Spline:
         t = (uc - self.knots[k]) / self._h[k] if not self.uniform else uc - self.knots[k]
         out = hermite(self._keys[k], self._keys[k + 1], self._m_left[k], self._m_right[k], t)
         if self.log:
-            out = np.exp(out)
+            # exp(log(v)) may miss v by an ulp: at a key, return the key itself.
+            out = np.where(t == 0, self.values[k], np.where(t == 1, self.values[k + 1], np.exp(out)))
         out = np.where(np.isnan(u), np.nan, out)
         return out if out.ndim else float(out)
 

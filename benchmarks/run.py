@@ -1,0 +1,130 @@
+"""Speed of the inverse PCHIP on this machine: a table of medians and ratios.
+
+    python benchmarks/run.py [--quick]
+
+Measured in one run on the same inputs (float64, 2e6 random segments of the
+"unordered" distribution), per inversion:
+
+* pchip.inverse (NumPy) and pchip.jax.inverse (jit), fast and accurate;
+* the paper's Newton and analytic methods as the paper ran them: its C++
+  listing compiled at -O2, one scalar call at a time (pchip.timing);
+* the paper's methods vectorised with NumPy (pchip.paper);
+* the memory bound: NumPy copying the 48 bytes one inversion reads and writes;
+* Spline.inverse on 1e6 queries against a 1000-key spline, and SciPy's
+  PchipInterpolator.solve on a subset of the same queries (it takes one y at
+  a time).
+
+Timings are medians of repeats; the bars of the issue are checked at the end.
+This is a benchmark, not a test: nothing here runs in `make test`.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import time
+
+import numpy as np
+
+
+def median_time(fn, repeats):
+    fn()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return float(np.median(times))
+
+
+def cpu_name():
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
+    args = parser.parse_args(argv)
+
+    import jax
+    import jax.numpy as jnp
+    from scipy.interpolate import PchipInterpolator
+
+    from pchip import Spline, inverse, paper, timing
+    from pchip import jax as pj
+    from pchip.sampling import sample
+
+    n = 200_000 if args.quick else 2_000_000
+    repeats = 3 if args.quick else 7
+    calls = 10_000_000 if args.quick else 100_000_000
+    x, t0 = sample("unordered", n, np.random.default_rng(1))
+    y = paper.pchip(*x, t0)
+    jargs = [jax.device_put(jnp.asarray(a)) for a in (*x, y)]
+
+    rows = {}
+
+    def record(name, seconds, per=n):
+        rows[name] = 1e9 * seconds / per
+
+    for method in ("fast", "accurate"):
+        record(f"pchip.inverse NumPy {method}", median_time(lambda: inverse(*x, y, method=method), repeats))
+        f = jax.jit(lambda *a, m=method: pj.inverse(*a, method=m))
+        record(f"pchip.jax.inverse {method}", median_time(lambda: f(*jargs).block_until_ready(), repeats))
+    record("paper analytic, NumPy batch", median_time(lambda: paper.inv_pchip_poly3(*x, y), repeats))
+    record("paper Newton, NumPy batch", median_time(lambda: paper.inv_pchip_newton(*x, y), max(1, repeats // 2)))
+    compiled = timing.compiled_listing(calls)
+    if compiled:
+        rows["paper Newton, compiled C++ scalar loop"] = compiled["newton"]
+        rows["paper analytic, compiled C++ scalar loop"] = compiled["analytic"]
+    block = np.empty((n, 6))
+    block[:, :5] = np.stack([*x, y], axis=1)
+    dest = np.empty_like(block)
+    record("NumPy copy of 48 bytes (the memory bound)", median_time(lambda: np.copyto(dest, block), repeats))
+
+    # Spline.inverse against SciPy's PchipInterpolator.solve.
+    keys = np.cumsum(np.random.default_rng(2).uniform(0.1, 1.0, 1000))
+    spline = Spline(keys)
+    q = np.random.default_rng(3).uniform(keys[0], keys[-1], 100_000 if args.quick else 1_000_000)
+    record("Spline.inverse (1000 keys), NumPy accurate", median_time(lambda: spline.inverse(q), repeats), q.size)
+    jq = jnp.asarray(q)
+    record("Spline.inverse (1000 keys), JAX accurate",
+           median_time(lambda: spline.inverse(jq, backend="jax").block_until_ready(), repeats), q.size)
+    scipy_spline = PchipInterpolator(np.arange(1000.0), keys)
+    sub = q[:200]
+    record("SciPy PchipInterpolator.solve, per query",
+           median_time(lambda: [scipy_spline.solve(v) for v in sub], 3), sub.size)
+
+    print(f"machine: {cpu_name()}, {os.cpu_count()} cores; numpy {np.__version__}, jax {jax.__version__}")
+    print(f"{n} segments, {repeats} repeats (medians); compiled loop {calls} calls")
+    print()
+    width = max(len(k) for k in rows)
+    print(f"{'':{width}}  ns per inversion")
+    for name, ns in rows.items():
+        print(f"{name:{width}}  {ns:12.2f}")
+    print()
+    fast = rows["pchip.jax.inverse fast"]
+    bars = [
+        ("JAX fast <= 1/4 of the compiled paper Newton",
+         fast / rows.get("paper Newton, compiled C++ scalar loop", float("nan")), 0.25),
+        ("JAX fast <= 2x the NumPy copy of 48 bytes", fast / rows["NumPy copy of 48 bytes (the memory bound)"], 2.0),
+        ("JAX accurate <= 4x JAX fast", rows["pchip.jax.inverse accurate"] / fast, 4.0),
+        ("NumPy accurate <= 4x NumPy fast",
+         rows["pchip.inverse NumPy accurate"] / rows["pchip.inverse NumPy fast"], 4.0),
+    ]
+    speedup = rows["SciPy PchipInterpolator.solve, per query"] / min(
+        rows["Spline.inverse (1000 keys), NumPy accurate"], rows["Spline.inverse (1000 keys), JAX accurate"])
+    print(f"{'bar':{width}}  ratio   limit  met")
+    for name, ratio, limit in bars:
+        print(f"{name:{width}}  {ratio:6.2f}  {limit:5.2f}  {'yes' if ratio <= limit else 'NO'}")
+    print(f"{'Spline.inverse >= 1e4x faster per query than SciPy solve':{width}}  "
+          f"{speedup:8.0f}x  1e4  {'yes' if speedup >= 1e4 else 'NO'}")
+
+
+if __name__ == "__main__":
+    main()
