@@ -22,19 +22,9 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import time
+from pathlib import Path
 
 import numpy as np
-
-
-def median_time(fn, repeats):
-    fn()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return float(np.median(times))
 
 
 def cpu_name():
@@ -50,6 +40,8 @@ def cpu_name():
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
+    parser.add_argument("--readme", action="store_true",
+                        help="also write the table into README.md (between its benchmark markers)")
     args = parser.parse_args(argv)
 
     import jax
@@ -59,6 +51,7 @@ def main(argv=None):
     from pchip import Spline, inverse, paper, timing
     from pchip import jax as pj
     from pchip.sampling import sample
+    from pchip.timing import median_seconds as median_time
 
     n = 200_000 if args.quick else 2_000_000
     repeats = 3 if args.quick else 7
@@ -100,14 +93,12 @@ def main(argv=None):
     record("SciPy PchipInterpolator.solve, per query",
            median_time(lambda: [scipy_spline.solve(v) for v in sub], 3), sub.size)
 
-    print(f"machine: {cpu_name()}, {os.cpu_count()} cores; numpy {np.__version__}, jax {jax.__version__}")
-    print(f"{n} segments, {repeats} repeats (medians); compiled loop {calls} calls")
-    print()
-    width = max(len(k) for k in rows)
-    print(f"{'':{width}}  ns per inversion")
-    for name, ns in rows.items():
-        print(f"{name:{width}}  {ns:12.2f}")
-    print()
+    lines = [f"machine: {cpu_name()}, {os.cpu_count()} cores; numpy {np.__version__}, jax {jax.__version__}",
+             f"{n} segments, {repeats} repeats (medians); compiled loop {calls} calls", ""]
+    width = max(len(k) for k in rows) + 8
+    lines.append(f"{'':{width}}  ns per inversion")
+    lines += [f"{name:{width}}  {ns:12.2f}" for name, ns in rows.items()]
+    lines.append("")
     fast = rows["pchip.jax.inverse fast"]
     bars = [
         ("JAX fast <= 1/4 of the compiled paper Newton",
@@ -119,11 +110,17 @@ def main(argv=None):
     ]
     speedup = rows["SciPy PchipInterpolator.solve, per query"] / min(
         rows["Spline.inverse (1000 keys), NumPy accurate"], rows["Spline.inverse (1000 keys), JAX accurate"])
-    print(f"{'bar':{width}}  ratio   limit  met")
-    for name, ratio, limit in bars:
-        print(f"{name:{width}}  {ratio:6.2f}  {limit:5.2f}  {'yes' if ratio <= limit else 'NO'}")
-    print(f"{'Spline.inverse >= 1e4x faster per query than SciPy solve':{width}}  "
-          f"{speedup:8.0f}x  1e4  {'yes' if speedup >= 1e4 else 'NO'}")
+    lines.append(f"{'bar':{width}}   ratio   limit  met")
+    lines += [f"{name:{width}}  {ratio:6.2f}  {limit:6.2f}  {'yes' if ratio <= limit else 'NO'}"
+              for name, ratio, limit in bars]
+    lines.append(f"{'Spline.inverse speed-up over SciPy solve, per query':{width}}  {speedup:6.0f}  "
+                 f">= 1e4  {'yes' if speedup >= 1e4 else 'NO'}")
+    table = "\n".join(lines)
+    print(table)
+    if args.readme:
+        from pchip.report import replace_block
+        readme = Path(__file__).resolve().parents[1] / "README.md"
+        readme.write_text(replace_block(readme.read_text(), "benchmark", "```\n" + table + "\n```"))
 
 
 if __name__ == "__main__":

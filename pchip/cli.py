@@ -17,6 +17,7 @@ commands:
   reproduce   run every experiment of Section III and draw Figures 1-6
               (results/ and figures/; --quick for a run of about a minute)
   figures     draw Figures 1-6 only (figures/fig1.png ... fig6.pdf)
+  report      rewrite results/REPORT.md from the results/section3.json there
   camera      sample a keyframed target camera at a frame rate (CSV, plots)
   shard       root selection and robustness counts on every local JAX device
               (the billion-sample scale-out; GPUs or many CPU devices)
@@ -36,6 +37,16 @@ def _reproduce(args):
     figures = Path(args.out) / "figures" if args.out else None
     for path in reproduce.run(scale, results, figures, progress=not args.no_progress):
         print(path)
+
+
+def _report(args):
+    from . import reproduce
+    results = Path(args.out) / "results" if args.out else None
+    figures = Path(args.out) / "figures" if args.out else None
+    try:
+        print(reproduce.render_report(results, figures))
+    except FileNotFoundError as exc:
+        raise CommandError(str(exc)) from None
 
 
 def _figures(args):
@@ -73,6 +84,12 @@ def build_parser():
                    help="write DIR/results and DIR/figures instead of the repository's results/ and figures/")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.set_defaults(func=_reproduce)
+
+    p = sub.add_parser("report", help="rewrite REPORT.md from section3.json",
+                       description="Render results/REPORT.md from an existing results/section3.json "
+                                   "(no experiment is rerun).")
+    p.add_argument("--out", metavar="DIR", help="use DIR/results and DIR/figures")
+    p.set_defaults(func=_report)
 
     p = sub.add_parser("figures", help="draw Figures 1-6 (PNG and PDF)",
                        description="Draw fig1..fig6 as .png and .pdf.")

@@ -185,7 +185,7 @@ def _split_section(splits, rel):
             "The paper's solvers lose accuracy where an end tangent is flat (m = 0, which the monotonic "
             "constraint produces whenever the neighbouring differences change sign) and t is near that end: "
             "there the cubic has a near-double root, Cardano's formula cancels and Newton converges slowly. "
-            "The project's `accurate` method is certified to 1 ulp (section 4 of the README)."]
+            "The project's `accurate` method is certified to 1 ulp (see the README, 'Beyond the paper')."]
     return "\n".join(out)
 
 
@@ -211,9 +211,10 @@ def _timing_section(t):
         _table(["set-up", "Newton (ns/call)", "analytic (ns/call)", "analytic / Newton", "paper"], rows),
         "",
         f"Verdict (rule: ratio within 0.3 of 2.0): {verdict}. Both methods run well under a microsecond, as "
-        "the paper says. The ratio depends on the cost of the C library's pow, atan2, cos and sin against "
-        "Newton's few divisions, which differs between the paper's compiler and CPU (2014) and ours; the JAX "
-        "scalar loop is dominated by XLA's per-operation overhead on CPU and is shown for completeness only.",
+        "the paper says. Why the paper measured 2.0 is not tested here; plausible causes are the relative "
+        "cost of the C library's pow, atan2, cos and sin against Newton's divisions on the paper's 2014 "
+        "compiler, library and CPU, and its unpublished Newton loop. The JAX scalar loop is dominated by "
+        "XLA's per-operation overhead on CPU and is shown for completeness only.",
         "",
         f"Vectorised throughput (ns per inversion, batch of {t['batch_size']}):",
         "",
@@ -287,3 +288,48 @@ def render(data, zoom, figures_dir, results_dir):
         _zoom_section(zoom),
         "## 7. The figures\n\n| | |\n|---|---|\n" + figs,
     ]) + "\n"
+
+
+def readme_summary(data):
+    """The short results list for the README (between its results markers)."""
+    rs, rob, t = data["root_selection"], data["robustness"], data["timing"]
+    hyps = {h["hypothesis"]: h for h in data["hypotheses"]}
+    q = hyps.get("15-bit rand()/(RAND_MAX+1) inputs")
+    split = data["error_split"]["unordered"]["methods"]
+    lines = [
+        f"* **Root selection reproduces** ({rs['unordered']['samples']} cases each): t1 / t2 / t3 = "
+        f"{rs['unordered']['t1_of_t1_t2']:.2f} / {rs['unordered']['t2_of_t1_t2']:.2f} / {rs['unordered']['t3']:.3f} % "
+        "on unordered inputs (paper 4 / 96 / ~0.1) and "
+        f"{rs['increasing']['t1_of_t1_t2']:.2f} / {rs['increasing']['t2_of_t1_t2']:.2f} / {rs['increasing']['t3']:.3f} % "
+        "on increasing inputs (paper 44 / 56 / ~0.4).",
+        f"* **Newton's robustness counts** ({rob['samples']} cases): with NumPy's uniforms, "
+        f"{rob['newton']['1e-9']} / {rob['newton']['1e-8']} / {rob['newton']['1e-7']} cases above 1e-9 / 1e-8 / 1e-7 "
+        "(paper 17 / 2 / 0)."
+        + (f" With 15-bit `rand()/(RAND_MAX+1)` inputs: {q['newton']['1e-9']} / {q['newton']['1e-8']} / "
+           f"{q['newton']['1e-7']}, and {q['newton_delta_1e-8']['1e-9']} with delta = 1e-8 (paper 23). Of those "
+           f"{q['newton_tail']['cases']} cases, {q['newton_tail']['flat_tangent_at_t0']} have t0 exactly at an end "
+           "(inputs on a 1/32768 grid) with a flat tangent there: a double root, where Newton converges only "
+           "linearly." if q else ""),
+        f"* **The analytic method's counts do not reproduce**: {rob['analytic']['1e-16']} / {rob['analytic']['1e-15']} / "
+        f"{rob['analytic']['1e-14']} cases above 1e-16 / 1e-15 / 1e-14 (paper 10 / 2 / 0). Even the exact inverse "
+        f"of the rounded y exceeds 1e-16 in {rob['accurate']['1e-16']} cases, so the paper's counts are not "
+        "attainable in double precision; x87 80-bit arithmetic, float32 and 15-bit inputs do not explain them.",
+        f"* **Timing does not reproduce**: the paper's own C++ listing, compiled ({t['compiler']}), takes "
+        f"{t['newton_ns_per_call']:.1f} ns per Newton call and {t['analytic_ns_per_call']:.1f} ns per analytic call, "
+        f"a ratio of {t['analytic_over_newton']:.2f} (paper 2.0); both are well under a microsecond, as the paper says.",
+        "* **Accuracy, beyond the paper** (10^4 cases against mpmath): within 1 ulp of the exact inverse in "
+        f"{split['analytic']['ulps']['within_1_ulp']:.1f} % of cases for the analytic method (worst "
+        f"{split['analytic']['ulps']['max']:.3g} ulps), {split['newton']['ulps']['within_1_ulp']:.1f} % for Newton "
+        f"(worst {split['newton']['ulps']['max']:.3g}), {split['fast']['ulps']['within_1_ulp']:.1f} % for this "
+        f"project's `fast` (worst {split['fast']['ulps']['max']:.3g}) and "
+        f"{split['accurate']['ulps']['within_1_ulp']:.1f} % for `accurate` (worst {split['accurate']['ulps']['max']:.3g}).",
+        "* **Fig. 4's base 3.146** is not explained by any of 24 natural readings (report, section 6).",
+    ]
+    return "\n".join(lines)
+
+
+def replace_block(text, name, body):
+    """Replace the text between <!-- name:start --> and <!-- name:end --> markers."""
+    start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
+    a, b = text.index(start) + len(start), text.index(end)
+    return text[:a] + "\n" + body.strip("\n") + "\n" + text[b:]

@@ -96,7 +96,21 @@ def run(scale="full", results_dir=None, figures_dir=None, progress=True):
     data["timing"] = times
     write_json(results_dir / "timing.json", times)
     write_json(results_dir / "section3.json", data)
-    zoom = figures.zoom_thresholds()
-    write_text(results_dir / "REPORT.md", report.render(data, zoom, figures_dir, results_dir))
-    written += [results_dir / "timing.json", results_dir / "section3.json", results_dir / "REPORT.md"]
+    written += [results_dir / "timing.json", results_dir / "section3.json", render_report(results_dir, figures_dir)]
     return written
+
+
+def render_report(results_dir=None, figures_dir=None):
+    """(Re)write REPORT.md from the section3.json already in ``results_dir``."""
+    results_dir = Path(results_dir or ROOT / "results")
+    figures_dir = Path(figures_dir or ROOT / "figures")
+    source = results_dir / "section3.json"
+    if not source.exists():
+        raise FileNotFoundError(f"{source} not found: run `python -m pchip reproduce` first")
+    data = json.loads(source.read_text())
+    path = results_dir / "REPORT.md"
+    write_text(path, report.render(data, figures.zoom_thresholds(), figures_dir, results_dir))
+    readme = ROOT / "README.md"
+    if data.get("scale") == "full" and results_dir == ROOT / "results" and readme.exists():
+        write_text(readme, report.replace_block(readme.read_text(), "results", report.readme_summary(data)))
+    return path

@@ -89,6 +89,17 @@ def compiled_listing(calls, seed=0):
             "compiler": Path(compiler()).name, "flags": "-O2 -std=c++11"}
 
 
+def median_seconds(call, repeats):
+    """Median wall time of ``call()`` over ``repeats`` runs, after one warm-up run."""
+    call()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        call()
+        times.append(time.perf_counter() - start)
+    return float(np.median(times))
+
+
 def scalar_solvers():
     """The JAX scalar solvers timed: the paper's two and the project's two."""
     from . import jax as pj
@@ -117,12 +128,7 @@ def scalar_loop(solver, calls, seed=0, repeats=3):
         return lax.fori_loop(0, n, body, jnp.float64(0.0))
 
     run(params, 10).block_until_ready()          # compile once
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        run(params, calls).block_until_ready()
-        times.append(time.perf_counter() - start)
-    return 1e9 * float(np.median(times)) / calls
+    return 1e9 * median_seconds(lambda: run(params, calls).block_until_ready(), repeats) / calls
 
 
 def batched(solver, size, seed=0, repeats=5, backend="numpy"):
@@ -135,17 +141,10 @@ def batched(solver, size, seed=0, repeats=5, backend="numpy"):
         import jax.numpy as jnp
         args = tuple(jnp.asarray(a) for a in args)
         fn = jax.jit(jax.vmap(solver))
-        fn(*args).block_until_ready()
         call = lambda: fn(*args).block_until_ready()  # noqa: E731
     else:
         call = lambda: solver(*args)  # noqa: E731
-        call()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - start)
-    return 1e9 * float(np.median(times)) / size
+    return 1e9 * median_seconds(call, repeats) / size
 
 
 def timing(calls, jax_calls, batch=1_000_000, seed=0, progress=False):
