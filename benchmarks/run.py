@@ -69,6 +69,15 @@ def main(argv=None):
         record(f"pchip.inverse NumPy {method}", median_time(lambda: inverse(*x, y, method=method), repeats))
         f = jax.jit(lambda *a, m=method: pj.inverse(*a, method=m))
         record(f"pchip.jax.inverse {method}", median_time(lambda: f(*jargs).block_until_ready(), repeats))
+    # XLA's floor for this much arithmetic: one fused chain of 9 divisions.
+    def chain(a, b, c, d, e):
+        t = a
+        for _ in range(9):
+            t = (t * b + c) / (t + d) + e
+        return t
+    fused = jax.jit(chain)
+    record("reference: XLA, one fused chain of 9 divisions",
+           median_time(lambda: fused(*jargs).block_until_ready(), repeats))
     record("paper analytic, NumPy batch", median_time(lambda: paper.inv_pchip_poly3(*x, y), repeats))
     record("paper Newton, NumPy batch", median_time(lambda: paper.inv_pchip_newton(*x, y), max(1, repeats // 2)))
     compiled = timing.compiled_listing(calls)

@@ -32,8 +32,7 @@ ROOT_TOL = 1e-7
 #: Branch codes returned by ``poly3(..., return_root=True)``.
 ROOT_NONE, ROOT_POLY2, ROOT_T1, ROOT_T2, ROOT_T3 = -1, 0, 1, 2, 3
 
-#: Newton's iteration cap (the paper gives none; 100 is never reached for
-#: monotone segments in our experiments, see tests/test_paper.py).
+#: Newton's iteration cap (the paper gives none).
 NEWTON_MAX_ITER = 100
 
 

@@ -169,13 +169,26 @@ def _orient_and_scale(xp, x1, x2, *others):
 
 
 def _tangent_dd(xp, seg, other):
-    """The monotone harmonic tangent 2 seg other / (seg + other) from exact (hi, lo) steps."""
-    r = ddm.dd_div(other, ddm.dd_add(other, seg))
-    inf = xp.isinf(other[0])
-    r = (xp.where(inf, 1.0, r[0]), xp.where(inf, 0.0, r[1]))
-    m = ddm.dd_scale(ddm.dd_mul(seg, r), 2.0)
+    """The monotone harmonic tangent 2 seg other / (seg + other) in double-double.
+
+    ``seg`` (the segment's step, > 0) and ``other`` (the neighbouring step) are
+    exact (hi, lo) differences.  The double approximation m is corrected by
+    (2 seg other - m S) / S with S = seg + other, the numerator formed with
+    error-free products so that its cancellation is exact: about 2^-100
+    relative accuracy for a third of the cost of a general double-double
+    division.
+    """
+    S = ddm.dd_add(other, seg)
+    m = 2.0 * seg[0] * (other[0] / S[0])
+    p, e = ddm.two_prod(other[0], seg[0])
+    q, f = ddm.two_prod(m, S[0])
+    cross = other[0] * seg[1] + other[1] * seg[0]
+    numerator = (2.0 * p - q) + ((2.0 * e + 2.0 * cross) - f - m * S[1])
+    hi, lo = ddm.quick_two_sum(m, numerator / S[0])
+    inf = xp.isinf(other[0])          # the harmonic mean's limit: 2 seg
+    hi, lo = xp.where(inf, 2.0 * seg[0], hi), xp.where(inf, 2.0 * seg[1], lo)
     positive = other[0] > 0
-    return xp.where(positive, m[0], 0.0), xp.where(positive, m[1], 0.0)
+    return xp.where(positive, hi, 0.0), xp.where(positive, lo, 0.0)
 
 
 def _residual_dd(t, A, B, C, D):
