@@ -202,7 +202,8 @@ def plot(path: CameraPath, fps, out_file=None):
         ax = fig.add_subplot(1, 3, 1, projection="3d")
         p = ch["position"]
         ax.plot(p[:, 0], p[:, 1], p[:, 2], color=COLOURS[0], label="camera")
-        ax.plot(*ch["target"].T, color=COLOURS[1], linestyle="--", label="target")
+        ax.plot(*ch["target"].T, color=COLOURS[1], linestyle="--", marker="x", markevery=[0, -1],
+                label="target")
         ax.scatter(*keys.positions.T, color="black", s=10, label="keys")
         ax.set_title("path and keys")
         ax.legend(loc="upper left", fontsize=6)

@@ -49,6 +49,9 @@ BREAKPOINTS = {
         ([0.0, 1.0, 2.0, 3.0, 4.0], [-1.0, 0.5, 0.62, 0.8, 1.6])),
 }
 
+#: Where each of Figs. 1-3 has room for its legend (first panel).
+LEGEND_LOC = {1: "lower right", 2: "upper left", 3: "upper left"}
+
 #: Fig. 5: log10 of the breakpoints of the dynamic zoom (x = 0..5).
 DYNAMIC_ZOOM_LOG10 = [0.0, 0.5, 2.0, 2.5, 5.0, 5.5]
 
@@ -91,7 +94,7 @@ def path_figure(number):
         for ax in axes:
             ax.set_xlabel("horizontal position")
         axes[0].set_ylabel("vertical position")
-        axes[0].legend(loc="upper left")
+        axes[0].legend(loc=LEGEND_LOC[number])
     return fig, data
 
 
