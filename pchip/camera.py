@@ -217,13 +217,15 @@ def plot(path: CameraPath, fps, out_file=None):
         if np.ptp(keys.scales) == 0:
             ax3.text(0.5, 0.5, "constant scale:\nno zoom channel", ha="center", va="center",
                      transform=ax3.transAxes)
+            ax3.set_xticks([])
+            ax3.set_yticks([])
         else:
             for name, style in (("regular", ":"), ("PCHIP", "--"), ("LPCHIP", "-")):
                 label = name + (" (gaps: scale <= 0)" if np.isnan(speeds[name]).any() else "")
                 ax3.plot(T, speeds[name], style, label=label, linewidth=1.5)
             ax3.legend(fontsize=6)
-        ax3.set_xlabel("time T (s)")
-        ax3.set_ylabel(r"$d\,\log_{10}(\mathrm{scale})/dT$")
+            ax3.set_xlabel("time T (s)")
+            ax3.set_ylabel(r"$d\,\log_{10}(\mathrm{scale})/dT$")
         ax3.set_title("experienced zoom speed")
     if out_file is not None:
         out_file = Path(out_file)
@@ -231,35 +233,56 @@ def plot(path: CameraPath, fps, out_file=None):
     return fig
 
 
-def animate(path: CameraPath, fps, out_file, size_px=240):
-    """A GIF of the zoom: rings at powers of ten, drawn relative to the current scale."""
+#: Landmark sizes (metres) drawn as labelled rings in the zoom animation.
+LANDMARKS = {1e-15: "proton", 1e-10: "atom", 1e-5: "cell", 1.0: "person", 1.3e7: "Earth",
+             3e11: "Earth orbit", 9.5e15: "light year", 1e21: "Milky Way", 8.8e26: "universe"}
+
+
+def animate(path: CameraPath, fps, out_file, width_px=320, height_px=240):
+    """A GIF of the zoom: rings a decade apart at the current scale, and a
+    log10 ruler of landmark sizes with the current view marked on it."""
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     k, T, ch = path.frames(fps)
     scales = ch["scale"]
-    lo, hi = np.floor(np.log10(scales.min())), np.ceil(np.log10(scales.max()))
-    decades = np.arange(lo, hi + 1)
+    lo, hi = np.floor(np.log10(scales.min())) - 1, np.ceil(np.log10(scales.max())) + 1
+    decades = 10.0 ** np.arange(lo, hi + 1)
     dpi = 80
-    fig = plt.figure(figsize=(size_px / dpi, size_px / dpi), dpi=dpi)
-    ax = fig.add_axes([0, 0, 1, 1])
+    fig = plt.figure(figsize=(width_px / dpi, height_px / dpi), dpi=dpi, facecolor="black")
+    ax = fig.add_axes([0.2, 0.25, 0.6, 0.75])
     ax.set_xlim(-1, 1)
     ax.set_ylim(-1, 1)
     ax.set_aspect("equal")
     ax.axis("off")
-    fig.patch.set_facecolor("black")
     theta = np.linspace(0, 2 * np.pi, 97)
-    rings = [ax.plot([], [], color="white", linewidth=0.8)[0] for _ in decades]
-    label = ax.text(0, -0.92, "", color="white", ha="center", fontsize=9, family="DejaVu Sans")
+    rings = [ax.plot([], [], color="#aaaaaa", linewidth=0.7)[0] for _ in decades]
+    ruler = fig.add_axes([0.05, 0.12, 0.9, 0.06], facecolor="black")
+    ruler.set_xlim(lo, hi)
+    ruler.set_ylim(0, 1)
+    ruler.set_yticks([])
+    for side in ("top", "right", "left"):
+        ruler.spines[side].set_visible(False)
+    ruler.spines["bottom"].set_color("white")
+    ruler.tick_params(colors="white", labelsize=6)
+    ruler.set_xticks(np.arange(lo + 1, hi, 5))
+    ruler.set_xticklabels([f"1e{int(v)}" for v in np.arange(lo + 1, hi, 5)])
+    for size, name in LANDMARKS.items():
+        ruler.plot([np.log10(size)] * 2, [0, 0.6], color="#888888", linewidth=0.8)
+        ruler.text(np.log10(size), 0.9, name, color="#cccccc", fontsize=5, rotation=30, ha="left",
+                   family="DejaVu Sans")
+    (marker,) = ruler.plot([], [], "v", color="#e74c3c", markersize=6)
+    label = fig.text(0.5, 0.015, "", color="white", ha="center", fontsize=7, family="DejaVu Sans")
 
     def draw(i):
         s = scales[i]
-        for ring, d in zip(rings, decades):
-            r = 10.0 ** d / s * 0.5          # radius in view units; the view spans 2 * scale
-            visible = 0.02 < r < 1.5
-            ring.set_data(r * np.cos(theta) if visible else [], r * np.sin(theta) if visible else [])
-        label.set_text(f"t = {T[i]:5.2f} s   view = 1e{np.log10(s):+.1f} m")
-        return rings + [label]
+        for line, size in zip(rings, decades):
+            r = size / s * 0.5          # the view spans 2 * scale across
+            visible = 0.02 < r < 1.4
+            line.set_data(r * np.cos(theta) if visible else [], r * np.sin(theta) if visible else [])
+        marker.set_data([np.log10(s)], [0.3])
+        label.set_text(f"t = {T[i]:5.2f} s   view = 10^{np.log10(s):+.1f} m   (rings a decade apart)")
+        return rings + [marker, label]
 
     anim = FuncAnimation(fig, draw, frames=k.size, blit=False)
     out_file = Path(out_file)
