@@ -16,6 +16,11 @@ compute in float32.  Import it before creating JAX arrays of your own.
 * :func:`paper_newton` and :func:`paper_poly3` -- the paper's InvPCHIP
   (Eqs. 10-11, a ``while_loop`` per call) and InvPCHIP_Poly3 (Fig. 11), for
   the compiled scalar timing of Section III.
+
+XLA on CPU contracts ``a * b + c`` into fused multiply-adds, so ``fast``
+results (and the paper's methods) may differ from NumPy's in the last few
+bits; ``accurate`` results are checked against mpmath in JAX as well
+(tests/test_jax.py) and matched NumPy's bit for bit there.
 """
 from __future__ import annotations
 
