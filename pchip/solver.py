@@ -6,7 +6,9 @@ with PCHIP(t) = y on the segment [x1, x2] of the monotone harmonic PCHIP
 
 * **No absolute thresholds.**  The fast method works only with ratios of
   differences: s = (y - x1) / (x2 - x1), and the tangent ratios
-  alpha = m1 / d1 = 2 d0 / (d0 + d1) and beta = m2 / d1 = 2 d2 / (d1 + d2),
+  alpha = m1 / d1 = 2 q0 / (q0 + 1) and beta = m2 / d1 = 2 q2 / (q2 + 1) with
+  q0 = d0 / d1, q2 = d2 / d1 (both from one reciprocal of d1, and both
+  ratios from one common denominator: divisions are what XLA cannot fuse),
   zero exactly where the neighbouring differences differ in sign (Eq. 4).
   In those terms the segment is p(t) = alpha t + (3 - 2 alpha - beta) t^2
   + (alpha + beta - 2) t^3 with p(0) = 0, p(1) = 1, whatever the scale or
@@ -59,15 +61,16 @@ _HUGE = 2.0 ** 1000
 _TINY = 2.0 ** -960
 
 
-def _tangent_ratio(xp, d_seg, d_other):
-    """m / d_seg for the monotone harmonic tangent: 2 d_other / (d_other + d_seg), or 0.
+def _tangent_ratios(xp, q0, q2):
+    """Both tangent ratios 2 q / (q + 1) (q = d_other / d1) with one division.
 
-    Zero where d_other has the other sign or is 0 (Eq. 4); same-signed steps
-    give a ratio in (0, 2], and 2 when d_other is infinite (the limit).
+    q <= 0 (a sign change, or a zero step) gives 0; q is capped at 2^200, where
+    the ratio is 2 to double precision, so the common denominator cannot overflow.
     """
-    same = (d_other > 0) == (d_seg > 0)
-    ratio = xp.where(xp.isinf(d_other), 2.0, 2.0 * d_other / (d_other + d_seg))
-    return xp.where(same & (d_other != 0), ratio, 0.0)
+    q0 = xp.clip(q0, 0.0, 2.0 ** 200)
+    q2 = xp.clip(q2, 0.0, 2.0 ** 200)
+    r = 2.0 / ((q0 + 1.0) * (q2 + 1.0))
+    return q0 * (q2 + 1.0) * r, q2 * (q0 + 1.0) * r
 
 
 def _start(xp, s, a, b):
@@ -109,9 +112,10 @@ def _halley(xp, s, a, b, iterations):
     return t
 
 
-def _solve_ratios(xp, x1, x2, y, alpha, beta, iterations):
+def _solve_ratios(xp, x1, x2, y, alpha, beta, iterations, inv_d1=None):
     """t from the segment's ratios, mirrored to solve near t = 0."""
-    inv_d1 = 1.0 / (x2 - x1)
+    if inv_d1 is None:
+        inv_d1 = 1.0 / (x2 - x1)
     s0 = (y - x1) * inv_d1
     mirror = s0 > 0.5
     s = xp.where(mirror, (x2 - y) * inv_d1, s0)
@@ -230,14 +234,19 @@ def _check_method(method):
 def solve(xp, x0, x1, x2, x3, y, method="fast"):
     """Inverse PCHIP from four keys, on arrays of one shape, in namespace ``xp``."""
     _check_method(method)
-    k1, k2, k0, k3, ky = _rescale(xp, x1, x2, x0, x3, y)
-    d1 = k2 - k1
-    t = _solve_ratios(xp, k1, k2, ky, _tangent_ratio(xp, d1, k1 - k0), _tangent_ratio(xp, d1, k3 - k2),
-                      ACCURATE_ITERATIONS if method == "accurate" else FAST_ITERATIONS)
-    if method == "accurate":
+    if method == "fast":
+        k1, k2, k0, k3, ky = _rescale(xp, x1, x2, x0, x3, y)
+        inv_d1 = 1.0 / (k2 - k1)
+        alpha, beta = _tangent_ratios(xp, (k1 - k0) * inv_d1, (k3 - k2) * inv_d1)
+        t = _solve_ratios(xp, k1, k2, ky, alpha, beta, FAST_ITERATIONS, inv_d1)
+    else:
+        # The double-double tangents serve the start too (their ratios to d1).
         n1, n2, n0, n3, ny = _orient_and_scale(xp, x1, x2, x0, x3, y)
         d0, dd1, d2 = (ddm.two_sum(b, -a) for a, b in ((n0, n1), (n1, n2), (n2, n3)))
-        t = _certify(xp, t, n1, n2, _tangent_dd(xp, dd1, d0), _tangent_dd(xp, dd1, d2), ny)
+        m1, m2 = _tangent_dd(xp, dd1, d0), _tangent_dd(xp, dd1, d2)
+        inv_d1 = 1.0 / dd1[0]
+        t = _solve_ratios(xp, n1, n2, ny, m1[0] * inv_d1, m2[0] * inv_d1, ACCURATE_ITERATIONS, inv_d1)
+        t = _certify(xp, t, n1, n2, m1, m2, ny)
     return _finish(xp, t, x1, x2, y, x0, x3)
 
 
