@@ -55,13 +55,6 @@ def dd_add(a, b):
     return quick_two_sum(s, e)
 
 
-def dd_mul(a, b):
-    """(hi, lo) * (hi, lo)."""
-    p, e = two_prod(a[0], b[0])
-    e = e + (a[0] * b[1] + a[1] * b[0])
-    return quick_two_sum(p, e)
-
-
 def dd_mul_d(a, b, b_split=None):
     """(hi, lo) * double; ``b_split = split(b)`` may be passed when b is reused."""
     p = a[0] * b
@@ -70,14 +63,6 @@ def dd_mul_d(a, b, b_split=None):
     e = ((ah * bh - p) + ah * bl + al * bh) + al * bl
     e = e + a[1] * b
     return quick_two_sum(p, e)
-
-
-def dd_div(a, b):
-    """(hi, lo) / (hi, lo), by one correction of the double quotient (~2^-104 relative)."""
-    q1 = a[0] / b[0]
-    r = dd_add(a, dd_mul_d(b, -q1))
-    q2 = r[0] / b[0]
-    return quick_two_sum(q1, q2)
 
 
 def dd_scale(a, k):
