@@ -89,16 +89,6 @@ PAPER_ROOT_SELECTION = {
 DTYPES = {"float64": np.float64, "longdouble": np.longdouble, "float32": np.float32}
 
 
-def _forward(x, t0):
-    m1, m2 = paper.tangents(*x)
-    return paper.hermite(x[1], x[2], m1, m2, t0)
-
-
-def _analytic(x, y):
-    t, _ = paper._poly3(*paper._cubic_coefficients(*x, y))
-    return np.clip(t, 0.0, 1.0)
-
-
 def _newton_residual_stop(x, y, delta=1e-9, max_iter=paper.NEWTON_MAX_ITER):
     """Hypothesis: Newton stopped when |f(t_n)| < delta instead of |t_{n+1} - t_n| < delta."""
     m1, m2 = paper.tangents(*x)
@@ -118,7 +108,7 @@ def _newton_residual_stop(x, y, delta=1e-9, max_iter=paper.NEWTON_MAX_ITER):
 def _methods(dtype):
     from .solver import inverse
     methods = {
-        "analytic": _analytic,
+        "analytic": lambda x, y: paper._inv_pchip_poly3(*x, y),
         "newton": lambda x, y: paper._inv_pchip_newton(*x, y, delta=1e-9),
         "newton_delta_1e-8": lambda x, y: paper._inv_pchip_newton(*x, y, delta=1e-8),
         "newton_delta_1e-10": lambda x, y: paper._inv_pchip_newton(*x, y, delta=1e-10),
@@ -158,7 +148,7 @@ def robustness(distribution, samples, seed=0, inputs="uniform", dtype="float64",
             x, t0 = x.astype(DTYPES[dtype]), t0.astype(DTYPES[dtype])
             keep = x[1] != x[2]
             flat += int((~keep).sum())
-            y = _forward(x, t0)
+            y = paper._pchip(*x, t0)
             for m in chosen:
                 eps_all = np.abs(table[m](x, y) - t0).astype(np.float64)
                 eps = eps_all[keep]

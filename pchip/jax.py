@@ -90,15 +90,12 @@ def inverse_hermite(x1, x2, m1, m2, y, method="fast"):
 
 def paper_poly3(x0, x1, x2, x3, y):
     """Fig. 11 (InvPCHIP_Poly3) traced in JAX, from the mirror's own code."""
-    A, B, C, D = _paper._cubic_coefficients(x0, x1, x2, x3, y, xp=jnp)
-    t, _ = _paper._poly3(A, B, C, D, xp=jnp)
-    return jnp.clip(t, 0.0, 1.0)
+    return _paper._inv_pchip_poly3(x0, x1, x2, x3, y, xp=jnp)
 
 
 def paper_poly3_code(x0, x1, x2, x3, y):
     """Poly3's branch code (see :func:`pchip.paper.poly3`) traced in JAX."""
-    A, B, C, D = _paper._cubic_coefficients(x0, x1, x2, x3, y, xp=jnp)
-    return _paper._poly3(A, B, C, D, xp=jnp)[1]
+    return _paper._inv_pchip_poly3(x0, x1, x2, x3, y, xp=jnp, return_root=True)[1]
 
 
 def paper_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=_paper.NEWTON_MAX_ITER):

@@ -49,7 +49,12 @@ def tangents(x0, x1, x2, x3, xp=np):
 @float_or_array
 def pchip(x0, x1, x2, x3, t):
     """Eqs. (1)-(9): the paper's PCHIP on the segment [x1, x2], t in [0, 1]."""
-    m1, m2 = tangents(x0, x1, x2, x3)
+    return _pchip(x0, x1, x2, x3, t)
+
+
+def _pchip(x0, x1, x2, x3, t, xp=np):
+    """:func:`pchip` on arrays of any float dtype, in the array namespace ``xp``."""
+    m1, m2 = tangents(x0, x1, x2, x3, xp=xp)
     return hermite(x1, x2, m1, m2, t)
 
 
@@ -205,9 +210,15 @@ def inv_pchip_poly3(x0, x1, x2, x3, y):
     Tangents by Eqs. (1)-(4), coefficients by Eqs. (13)-(16), root by Poly3.
     The -1 of "no root" clamps to 0, and x1 == x2 gives 0.5 (through Poly1).
     """
-    A, B, C, D = _cubic_coefficients(x0, x1, x2, x3, y)
-    t, _ = _poly3(A, B, C, D)
-    return np.clip(t, 0.0, 1.0)
+    return _inv_pchip_poly3(x0, x1, x2, x3, y)
+
+
+def _inv_pchip_poly3(x0, x1, x2, x3, y, xp=np, return_root=False):
+    """:func:`inv_pchip_poly3` on arrays of any float dtype, in namespace ``xp``
+    (with ``return_root=True`` also Poly3's branch code)."""
+    t, code = _poly3(*_cubic_coefficients(x0, x1, x2, x3, y, xp=xp), xp=xp)
+    t = xp.clip(t, 0.0, 1.0)
+    return (t, code) if return_root else t
 
 
 @float_or_array

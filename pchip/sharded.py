@@ -40,15 +40,10 @@ def _draw(key, distribution, n):
     return u, jax.random.uniform(kt, (n,), dtype=jnp.float64)
 
 
-def _forward(x, t0):
-    m1, m2 = paper.tangents(x[0], x[1], x[2], x[3], xp=jnp)
-    return paper.hermite(x[1], x[2], m1, m2, t0)
-
-
 def _batch_counts(key, distribution, batch):
     """Root codes and robustness counts (int64 vector) for one batch."""
     x, t0 = _draw(key, distribution, batch)
-    y = _forward(x, t0)
+    y = paper._pchip(x[0], x[1], x[2], x[3], t0, xp=jnp)
     code = pj.paper_poly3_code(x[0], x[1], x[2], x[3], y)
     roots = jnp.stack([jnp.sum(code == c) for c in _CODES])
     limits = jnp.asarray([float(t) for t in THRESHOLDS])
