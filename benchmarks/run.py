@@ -14,7 +14,10 @@ Measured in one run on the same inputs (float64, 2e6 random segments of the
 * the memory bound: NumPy copying the 48 bytes one inversion reads and writes;
 * Spline.inverse on 1e6 queries against a 1000-key spline, and SciPy's
   PchipInterpolator.solve on a subset of the same queries (it takes one y at
-  a time).
+  a time);
+* one call on Python floats, the paper's use (one inversion per frame):
+  pchip.inverse cycling over 1000 random parameter sets, as the compiled
+  listing does, against the compiled paper Newton per call.
 
 Timings are medians of repeats, the batch rows (and the two Spline rows)
 taking turns round by round so that drift on a shared machine affects them
@@ -159,6 +162,20 @@ def main(argv=None):
     record("SciPy PchipInterpolator.solve, per query",
            median_time(lambda: [scipy_spline.solve(v) for v in sub], 3), sub.size)
 
+    # One call on Python floats, cycling over 1000 parameter sets.
+    xs, ts = sample("unordered", 1000, np.random.default_rng(4))
+    scalar_args = [tuple(float(v) for v in row) for row in np.vstack([xs, paper.pchip(*xs, ts)]).T]
+
+    def per_call(method):
+        def run():
+            for a in scalar_args:
+                inverse(*a, method=method)
+        return run
+
+    interleaved({"pchip.inverse, one call on Python floats, fast": per_call("fast"),
+                 "pchip.inverse, one call on Python floats, accurate": per_call("accurate")},
+                len(scalar_args))
+
     lines = [f"machine: {cpu_name()}, {os.cpu_count()} cores; numpy {np.__version__}, jax {jax.__version__}",
              f"{n} segments, {repeats} interleaved repeats (medians); compiled loop {calls_compiled} calls",
              ""]
@@ -174,6 +191,13 @@ def main(argv=None):
         ("JAX accurate <= 4x JAX fast", rows["pchip.jax.inverse accurate"] / fast, 4.0),
         ("NumPy accurate <= 4x NumPy fast",
          rows["pchip.inverse NumPy accurate"] / rows["pchip.inverse NumPy fast"], 4.0),
+    ]
+    newton = rows.get("paper Newton, compiled C++ scalar loop", float("nan"))
+    bars += [
+        ("one call on floats, fast <= 100x the compiled paper Newton per call",
+         rows["pchip.inverse, one call on Python floats, fast"] / newton, 100.0),
+        ("one call on floats, accurate <= 300x the compiled paper Newton per call",
+         rows["pchip.inverse, one call on Python floats, accurate"] / newton, 300.0),
     ]
     speedup = rows["SciPy PchipInterpolator.solve, per query"] / min(
         rows["Spline.inverse (1000 keys), NumPy accurate"], rows["Spline.inverse (1000 keys), JAX accurate"])

@@ -36,14 +36,25 @@ def split(a):
     return hi, a - hi
 
 
+# The compound operations below spell out the splits and sums they use (the
+# same operations in the same order): on Python floats, one inversion at a
+# time, the function calls would cost more than the arithmetic.
+
 def two_prod(a, b, b_split=None):
     """Dekker's TwoProduct: p + e == a * b exactly, p = fl(a * b).
 
     ``b_split = split(b)`` may be passed when b is reused.
     """
     p = a * b
-    ah, al = split(a)
-    bh, bl = split(b) if b_split is None else b_split
+    c = _SPLITTER * a
+    ah = c - (c - a)
+    al = a - ah
+    if b_split is None:
+        c = _SPLITTER * b
+        bh = c - (c - b)
+        bl = b - bh
+    else:
+        bh, bl = b_split
     e = ((ah * bh - p) + ah * bl + al * bh) + al * bl
     return p, e
 
@@ -66,19 +77,32 @@ def dd_add_sloppy(a, b):
     (the residual of a Horner evaluation, where the certificate needs its
     error far below the residual that one ulp of t makes).
     """
-    s, e = two_sum(a[0], b[0])
+    a0, b0 = a[0], b[0]
+    s = a0 + b0
+    bb = s - a0
+    e = (a0 - (s - bb)) + (b0 - bb)
     e = e + (a[1] + b[1])
-    return quick_two_sum(s, e)
+    hi = s + e
+    return hi, e - (hi - s)
 
 
 def dd_mul_d(a, b, b_split=None):
     """(hi, lo) * double; ``b_split = split(b)`` may be passed when b is reused."""
-    p = a[0] * b
-    ah, al = split(a[0])
-    bh, bl = split(b) if b_split is None else b_split
+    a0 = a[0]
+    p = a0 * b
+    c = _SPLITTER * a0
+    ah = c - (c - a0)
+    al = a0 - ah
+    if b_split is None:
+        c = _SPLITTER * b
+        bh = c - (c - b)
+        bl = b - bh
+    else:
+        bh, bl = b_split
     e = ((ah * bh - p) + ah * bl + al * bh) + al * bl
     e = e + a[1] * b
-    return quick_two_sum(p, e)
+    hi = p + e
+    return hi, e - (hi - p)
 
 
 def dd_scale(a, k):

@@ -200,11 +200,16 @@ QUANTILES = (50, 90, 99, 99.9)
 
 
 def _summary(values, in_ulps=True):
+    """Quantiles and max of ``values``; for errors in ulps of t* (exact, not
+    rounded to integers: :func:`pchip.reference.ulp_error`) also
+    ``within_1_ulp`` (% with error <= 1) and ``correctly_rounded`` (% with
+    error <= 0.5 ulp, i.e. t is a double nearest t*)."""
     values = np.asarray(values, dtype=float)
     out = {f"q{q:g}": float(np.percentile(values, q)) for q in QUANTILES}
     out["max"] = float(values.max())
     if in_ulps:
         out["within_1_ulp"] = 100.0 * float(np.mean(values <= 1.0))
+        out["correctly_rounded"] = 100.0 * float(np.mean(values <= 0.5))
     return out
 
 

@@ -46,12 +46,194 @@ import jax
 jax.config.update("jax_enable_x64", True)
 
 import jax.numpy as jnp  # noqa: E402
+import numpy as np  # noqa: E402
 from jax import lax  # noqa: E402
 
 from . import paper as _paper  # noqa: E402
+from .backend import NUMPY  # noqa: E402
+from .fusible import reciprocal as _fusible_reciprocal  # noqa: E402
 from .hermite import hermite, hermite_derivative  # noqa: E402
-from .solver import solve, solve_hermite  # noqa: E402
-from .spline import _inverse as _spline_inverse  # noqa: E402
+from .solver import DEFAULT_METHOD, check_method, solve, solve_hermite  # noqa: E402
+from .spline import InverseTables, _inverse as _spline_inverse  # noqa: E402
+from .validation import real_array  # noqa: E402
+
+_SIGN_OFF = 0x7FFFFFFFFFFFFFFF
+
+
+def _bits(v):
+    """The IEEE bit pattern of float64 ``v`` as int64, sign bit cleared (|v|)."""
+    return lax.bitcast_convert_type(v, jnp.int64) & _SIGN_OFF
+
+
+def _from_bits(bits):
+    return lax.bitcast_convert_type(bits, jnp.float64)
+
+
+def _pow2(k):
+    """2.0 ** k for integer arrays -1022 <= k <= 1023, built from the exponent bits.
+
+    (``ldexp`` is a ``pow`` call in JAX; this is two integer operations.)
+    """
+    return _from_bits((k.astype(jnp.int64) + 1023) << 52)
+
+
+def _from_mantissa(v, bits, scale):
+    """sign(v) * m * scale, m = ``bits`` read as an integer: for a subnormal v
+    (bits < 2^52; zero keeps either way) that is v * scale * 2^1074, exactly."""
+    rebuilt = bits.astype(jnp.float64) * scale
+    return jnp.where(jnp.signbit(v), -rebuilt, rebuilt)
+
+
+def _times_pow2(k, *values):
+    """Each value times 2^k (integer array, |k| <= 2044), exact where the result is normal.
+
+    Two factors let k exceed the exponent range; a subnormal value m 2^-1074
+    (m its integer mantissa) scaled up is rebuilt as (m 2^-52) 2^(k - 1022),
+    a product of normal doubles.
+    """
+    k = jnp.clip(k, -2044, 2044)
+    half = k // 2
+    f1, f2 = _pow2(half), _pow2(k - half)
+    up = k > 0          # scaled down, a subnormal stays subnormal
+    f_sub = _pow2(jnp.where(up, k, 1) - 1022)
+    out = []
+    for v in values:
+        bits = _bits(v)
+        rebuilt = _from_mantissa(v, bits, 2.0 ** -52) * f_sub
+        out.append(jnp.where(up & (bits < 2 ** 52), rebuilt, v * f1 * f2))
+    return tuple(out)
+
+
+def _ordered(v):
+    """An int64 key with the order of the doubles (-0 == +0), subnormals included."""
+    bits = lax.bitcast_convert_type(v, jnp.int64)
+    return jnp.where(bits < 0, -(bits & _SIGN_OFF), bits)
+
+
+class JaxBackend:
+    """The solver's primitives in JAX (see :mod:`pchip.backend`), for XLA:CPU's sake:
+
+    * **Divisions** are written a * (1 / b), and the double-double tangents'
+      reciprocal is built from multiply-adds (:mod:`pchip.fusible`): XLA
+      will not duplicate a quotient into several consumers, so a / b used
+      more than once ends a fused loop.
+    * **Subnormals.**  XLA:CPU flushes subnormal operands and results to
+      zero, so magnitudes and order are read from the bit patterns, and a
+      subnormal input is rebuilt from its integer mantissa when scaled up.
+    * **The exact fallback** runs on the host through ``jax.pure_callback``,
+      inside a ``lax.cond`` taken only when some element is undecided.
+    """
+
+    name = "jax"
+    xp = jnp
+    where = staticmethod(jnp.where)
+    clip = staticmethod(jnp.clip)
+    abs = staticmethod(jnp.abs)
+    sqrt = staticmethod(jnp.sqrt)
+    maximum = staticmethod(jnp.maximum)
+    minimum = staticmethod(jnp.minimum)
+    isfinite = staticmethod(jnp.isfinite)
+    isnan = staticmethod(jnp.isnan)
+    isinf = staticmethod(jnp.isinf)
+    nextafter = staticmethod(jnp.nextafter)
+    logical_not = staticmethod(jnp.logical_not)
+    exponent_where = staticmethod(jnp.where)
+    reciprocal_fused = staticmethod(_fusible_reciprocal)
+
+    @staticmethod
+    def divide(a, b):
+        return a * (1.0 / b)
+
+    @staticmethod
+    def reciprocal(v):
+        return 1.0 / v
+
+
+    @staticmethod
+    def some(mask):
+        """Traced: a branch cannot be skipped, so always True."""
+        return True
+
+    @staticmethod
+    def every(mask):
+        return False
+
+    @staticmethod
+    def frexp(v):
+        """(m, e), v = m 2^e with 1/2 <= |m| < 1, from the bits; 0, subnormal (read
+        as 0, as XLA does), inf and NaN give e = 0."""
+        raw = lax.bitcast_convert_type(v, jnp.int64)
+        biased = (raw & _SIGN_OFF) >> 52
+        normal = (biased > 0) & (biased < 2047)
+        m = _from_bits((raw & ~(0x7FF << 52)) | (1022 << 52))
+        return (jnp.where(normal, m, jnp.where(biased == 0, 0.0 * v, v)),
+                jnp.where(normal, biased - 1022, 0))
+
+    @staticmethod
+    def ldexp(v, k):
+        return _times_pow2(k, v)[0]
+
+    @staticmethod
+    def less(a, b):
+        return _ordered(a) < _ordered(b)
+
+    @staticmethod
+    def less_equal(a, b):
+        return _ordered(a) <= _ordered(b)
+
+    @staticmethod
+    def equal(a, b):
+        return _ordered(a) == _ordered(b)
+
+    @staticmethod
+    def rescale(x1, x2, *others):
+        """Data above 2^1000 times 2^-64, below 2^-960 times 2^128 (exact), else as is."""
+        big = jnp.maximum(_bits(x1), _bits(x2))
+        down = big > _bits(jnp.float64(2.0 ** 1000))
+        up = big < _bits(jnp.float64(2.0 ** -960))
+        factor = jnp.where(down, 2.0 ** -64, jnp.where(up, 2.0 ** 128, 1.0))
+        out = []
+        for v in (x1, x2) + others:
+            bits = _bits(v)
+            rebuilt = _from_mantissa(v, bits, 2.0 ** -946)   # m 2^-1074 2^128
+            out.append(jnp.where(up & (bits < 2 ** 52), rebuilt, v * factor))
+        return tuple(out), down
+
+    @staticmethod
+    def normalise(x1, x2, *others):
+        """Times 2^-e so that max(|x1|, |x2|) is in [1/2, 1), then oriented (x2 >= x1)."""
+        big = jnp.maximum(_bits(x1), _bits(x2))
+        biased = big >> 52
+        e_sub = (_bits(big.astype(jnp.float64)) >> 52) - 1022 - 1074
+        e = jnp.where(biased == 0, e_sub, biased - 1022)
+        e = jnp.where((big > 0) & (biased < 2047), e, 0)
+        scaled = _times_pow2(-e, x1, x2, *others)
+        sign = jnp.where(scaled[1] < scaled[0], -1.0, 1.0)
+        return tuple(sign * v for v in scaled)
+
+    @staticmethod
+    def host_fix(encoded, fix, args):
+        """Settle the undecided inversions (``encoded < 0``) on the host by ``fix``.
+
+        One array carries both the results and the undecided flags (see
+        :func:`pchip.solver.solve`), so that XLA fuses the solver into one
+        loop.  The callback runs on a thread of XLA's, whose CPU flags flush
+        subnormal operands: :mod:`pchip.exact` reads its inputs from their
+        bits with integer operations only, and only copies are made here.
+        """
+        def on_host(encoded, *args):
+            return np.array(NUMPY.host_fix(np.asarray(encoded), fix, [np.asarray(a) for a in args]),
+                            dtype=np.float64)
+
+        def settle(operands):
+            return jax.pure_callback(on_host, jax.ShapeDtypeStruct(encoded.shape, encoded.dtype),
+                                     *operands, vmap_method="broadcast_all")
+
+        return lax.cond(jnp.any(encoded < 0), settle, lambda operands: operands[0],
+                        (encoded,) + tuple(args))
+
+
+BACKEND = JaxBackend()
 
 
 def _tangent(d_prev, d_next):
@@ -70,7 +252,7 @@ def pchip_value(x0, x1, x2, x3, t):
 
 @functools.partial(jax.custom_jvp, nondiff_argnums=(5,))
 def _inverse(x0, x1, x2, x3, y, method):
-    return solve(jnp, x0, x1, x2, x3, y, method=method)
+    return solve(BACKEND, x0, x1, x2, x3, y, method=method)
 
 
 @_inverse.defjvp
@@ -122,20 +304,46 @@ def _jit_outermost(static_argnames):
     return decorate
 
 
-def _float64_broadcast(*arrays):
-    return jnp.broadcast_arrays(*(jnp.asarray(a, dtype=jnp.float64) for a in arrays))
+def _float64_broadcast(names, arrays):
+    """Float64 JAX arrays of one shape; TypeError naming an argument that is not real."""
+    checked = []
+    for name, a in zip(names, arrays):
+        if isinstance(a, (jax.Array, jax.core.Tracer)):
+            if not (jnp.issubdtype(a.dtype, jnp.floating) or jnp.issubdtype(a.dtype, jnp.integer)
+                    or a.dtype == jnp.bool_):
+                raise TypeError(f"{name} must be real, got dtype {a.dtype}")
+            checked.append(a)
+        else:
+            checked.append(real_array(name, a))
+    return jnp.broadcast_arrays(*(jnp.asarray(a, dtype=jnp.float64) for a in checked))
 
 
 @_jit_outermost("method")
-def inverse(x0, x1, x2, x3, y, method="fast"):
-    """Inverse PCHIP in JAX (float64): see :func:`pchip.inverse` and the module docstring."""
-    return _inverse(*_float64_broadcast(x0, x1, x2, x3, y), method)
+def _inverse_jit(x0, x1, x2, x3, y, method):
+    return _inverse(x0, x1, x2, x3, y, method)
+
+
+def inverse(x0, x1, x2, x3, y, *, method=DEFAULT_METHOD):
+    """Inverse PCHIP in JAX (float64): see :func:`pchip.inverse` and the module docstring.
+
+    ``method="accurate"`` (the default) returns the same doubles as NumPy;
+    its rare undecided inversions are settled on the host (``pure_callback``).
+    """
+    check_method(method)
+    args = _float64_broadcast(("x0", "x1", "x2", "x3", "y"), (x0, x1, x2, x3, y))
+    return _inverse_jit(*args, method=method)
 
 
 @_jit_outermost("method")
-def inverse_hermite(x1, x2, m1, m2, y, method="fast"):
+def _inverse_hermite_jit(x1, x2, m1, m2, y, method):
+    return solve_hermite(BACKEND, x1, x2, m1, m2, y, method=method)
+
+
+def inverse_hermite(x1, x2, m1, m2, y, *, method=DEFAULT_METHOD):
     """Inverse of monotone Hermite segments from their end values and tangents."""
-    return solve_hermite(jnp, *_float64_broadcast(x1, x2, m1, m2, y), method=method)
+    check_method(method)
+    args = _float64_broadcast(("x1", "x2", "m1", "m2", "y"), (x1, x2, m1, m2, y))
+    return _inverse_hermite_jit(*args, method=method)
 
 
 def paper_poly3(x0, x1, x2, x3, y):
@@ -173,6 +381,6 @@ def paper_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=_paper.NEWTON_MAX_ITER)
 @_jit_outermost(("method", "log", "uniform", "decreasing"))
 def spline_inverse(tables, y, method="accurate", log=False, uniform=True, decreasing=False):
     """:meth:`pchip.Spline.inverse` in JAX (``backend="jax"``)."""
-    tables = tuple(jnp.asarray(a) for a in tables)
-    return _spline_inverse(jnp, tables, jnp.asarray(y, dtype=jnp.float64), method, log, uniform,
+    tables = InverseTables(*(jnp.asarray(a) for a in tables))
+    return _spline_inverse(BACKEND, tables, jnp.asarray(y, dtype=jnp.float64), method, log, uniform,
                            decreasing)

@@ -111,15 +111,75 @@ def inverse_exact(x0, x1, x2, x3, y, dps=DEFAULT_DPS, eps=0.0):
         raise RuntimeError("inverse_exact did not converge")  # pragma: no cover
 
 
-def ulp_error(t, t_exact):
-    """|t - t*| in units of the spacing of doubles at t* (a float)."""
-    t_exact = mpmath.mpf(t_exact)
-    nearest = float(t_exact)
-    if np.isnan(nearest):
+#: Exponents of the double format: the smallest normal binade is 2^-1022, the
+#: largest 2^1023; doubles carry 53 significant bits.
+_EMIN, _EMAX, _PREC = -1022, 1023, 53
+
+
+def _exact_mpf(x):
+    """x as an mpf with no rounding (call under ``workdps``).
+
+    ``mpmath.mpf(v)`` rounds an mpf ``v`` to the *current* precision (it
+    normalises ``v._mpf_`` at ``mp.prec``), so an mpf computed at 60 digits
+    and passed through ``mpmath.mpf`` at the default 15 digits comes back as
+    a double.  An mpf is therefore used as it is; a float (or int) converts
+    exactly at any precision >= 53 bits; a string is parsed at the working
+    precision.
+    """
+    if isinstance(x, mpmath.mpf):
+        return x
+    if isinstance(x, (float, np.floating)):
+        return mpmath.mpf(float(x))
+    return mpmath.mpf(x)
+
+
+def ulp_spacing_exponent(t_exact):
+    """k such that 2^k is the spacing of doubles in the binade of |t_exact|.
+
+    The binade of |t*| is [2^e, 2^(e+1)) with e = floor(log2 |t*|), exactly,
+    read from the mpf's mantissa and exponent (no rounding of t* to a double
+    first); the spacing there is 2^(e - 52), and 2^-1074 for subnormal t*
+    and t* = 0.  At a power of two 2^e the spacing *above* (2^(e-52)) is used,
+    since 2^e belongs to [2^e, 2^(e+1)); for t* just below 2^e it is the
+    spacing below, 2^(e-53), even where t* rounds to 2^e.  (This is the
+    binade of t* itself, not of the double nearest t*: the two differ only
+    within half an ulp below a power of two, and ``float(t*)`` is not even
+    reliable there for subnormals -- mpmath rounds to 53 bits and then
+    ``ldexp`` rounds again.)  With this choice an error <= 0.5 ulp means
+    that t is a double nearest t* (ties included), i.e. t is correctly
+    rounded -- save at t* exactly 2^e, where the double below, 2^e - 2^(e-53),
+    is also at 0.5 ulp.  |t*| >= 2^1024 uses the top binade's spacing.
+    """
+    sign, man, exp, bc = t_exact._mpf_
+    if not man:                          # zero (inf and nan are handled by the caller)
+        return _EMIN - _PREC + 1
+    e = int(exp) + int(bc) - 1           # 2^e <= |t*| < 2^(e+1), exactly
+    return min(max(e, _EMIN), _EMAX) - _PREC + 1
+
+
+def _ulp_error_mp(t, t_exact):
+    # Under workdps(DEFAULT_DPS).
+    t_exact = _exact_mpf(t_exact)
+    if not mpmath.isfinite(t_exact):
         return float("nan")
-    spacing = np.spacing(abs(nearest)) if nearest != 0 else np.nextafter(0.0, 1.0)
+    diff = abs(mpmath.mpf(float(t)) - t_exact)      # one rounding, at the working precision
+    # Division by a power of two is exact; float() then rounds once to nearest.
+    return float(mpmath.ldexp(diff, -ulp_spacing_exponent(t_exact)))
+
+
+def ulp_error(t, t_exact):
+    """|t - t*| in units of the spacing of doubles at t* (a float), t a double.
+
+    Exact to the working precision: t* (an mpf, e.g. from
+    :func:`inverse_exact`, or a float or a decimal string) is not rounded to
+    a double; the difference is taken at ``DEFAULT_DPS`` digits and divided
+    by the spacing 2^k of :func:`ulp_spacing_exponent` (the spacing of the
+    binade containing |t*|, 2^-1074 for t* = 0 or subnormal), so
+    ``ulp_error(fl(1/3), 1/3)`` is about 0.33, not 0.  NaN when t or t* is
+    NaN, or t* is infinite; inf when only t is.
+    """
     with mpmath.workdps(DEFAULT_DPS):
-        return float(abs(_mpf(t) - t_exact) / _mpf(spacing))
+        return _ulp_error_mp(t, t_exact)
 
 
 def inverse_exact_array(x0, x1, x2, x3, y, dps=DEFAULT_DPS, eps=0.0):
@@ -132,7 +192,18 @@ def inverse_exact_array(x0, x1, x2, x3, y, dps=DEFAULT_DPS, eps=0.0):
 
 
 def ulp_errors(t, t_exact):
-    """:func:`ulp_error` elementwise over arrays (t floats, t_exact mpf)."""
+    """:func:`ulp_error` elementwise over arrays (t floats, t_exact mpf).
+
+    One ``workdps`` block for the whole array (entering it per element costs
+    more than the arithmetic).
+    """
     t = np.asarray(t, dtype=float)
-    return np.array([ulp_error(a, b) for a, b in zip(t.ravel(), np.asarray(t_exact).ravel())]
-                    ).reshape(t.shape)
+    exact = np.asarray(t_exact, dtype=object).ravel()
+    flat = t.ravel()
+    if exact.size != flat.size:
+        raise ValueError(f"t has {flat.size} elements, t_exact {exact.size}")
+    out = np.empty(flat.size, dtype=float)
+    with mpmath.workdps(DEFAULT_DPS):
+        for i in range(flat.size):
+            out[i] = _ulp_error_mp(flat[i], exact[i])
+    return out.reshape(t.shape)

@@ -169,7 +169,8 @@ def _split_section(splits, rel):
     out = ["## 4. Beyond the paper: eps split into forward rounding and solver error", "",
            "t* is the exact inverse (mpmath, `pchip.reference`) of the double y = PCHIP(t0). "
            "|t* - t0| is the forward rounding of y, the same for every solver; |t - t*| in ulps of t* is "
-           "each solver's own error.", ""]
+           "each solver's own error, exact (not rounded to whole ulps); 'correctly rounded' = at most 0.5 ulp "
+           "from t*, i.e. t is a double nearest t*.", ""]
     for d, s in splits.items():
         f = s["forward_abs"]
         out += [f"**{d} inputs, {s['samples']} cases.** Forward part |t* - t0|: median {_fmt(f['q50'])}, "
@@ -180,9 +181,9 @@ def _split_section(splits, rel):
             where = (f"{w['flat_end_tangent']:.0f} / {w['near_quadratic']:.0f} / {w['t_near_end']:.0f}"
                      if u["q99"] > 1.0 else "n/a (99 % within 1 ulp)")
             rows.append([m, _fmt(u["q50"], 1), _fmt(u["q90"], 1), _fmt(u["q99"], 1), _fmt(u["q99.9"], 1),
-                         _fmt(u["max"], 1), _fmt(u["within_1_ulp"], 2), where])
+                         _fmt(u["max"], 1), _fmt(u["within_1_ulp"], 2), _fmt(u["correctly_rounded"], 2), where])
         p = s["population"]
-        out += [_table(["method", "median ulps", "q90", "q99", "q99.9", "max", "within 1 ulp (%)",
+        out += [_table(["method", "median ulps", "q90", "q99", "q99.9", "max", "within 1 ulp (%)", "correctly rounded (%)",
                         "worst 1%: flat end / near-quadratic / t near end (%)"], rows), "",
                 f"(In the whole sample: flat end tangent {p['flat_end_tangent']:.1f} %, near-quadratic "
                 f"{p['near_quadratic']:.2f} %, t* within 0.01 of an end {p['t_near_end']:.1f} %.)", ""]
@@ -296,6 +297,11 @@ def render(data, zoom, figures_dir, results_dir):
     ]) + "\n"
 
 
+def _pct_pair(u):
+    """'W % (C %)': within 1 ulp and correctly rounded, from an ulp summary."""
+    return f"{u['within_1_ulp']:.1f} % ({u['correctly_rounded']:.1f} %)"
+
+
 def readme_summary(data):
     """The short results list for the README (between its results markers)."""
     rs, rob, t = data["root_selection"], data["robustness"], data["timing"]
@@ -323,12 +329,13 @@ def readme_summary(data):
         f"* **Timing does not reproduce**: the paper's own C++ listing, compiled ({t['compiler']}), takes "
         f"{t['newton_ns_per_call']:.1f} ns per Newton call and {t['analytic_ns_per_call']:.1f} ns per analytic call, "
         f"a ratio of {t['analytic_over_newton']:.2f} (paper 2.0); both are well under a microsecond, as the paper says.",
-        "* **Accuracy, beyond the paper** (10^4 cases against mpmath): within 1 ulp of the exact inverse in "
-        f"{split['analytic']['ulps']['within_1_ulp']:.1f} % of cases for the analytic method (worst "
-        f"{split['analytic']['ulps']['max']:.3g} ulps), {split['newton']['ulps']['within_1_ulp']:.1f} % for Newton "
-        f"(worst {split['newton']['ulps']['max']:.3g}), {split['fast']['ulps']['within_1_ulp']:.1f} % for this "
+        f"* **Accuracy, beyond the paper** ({data['error_split']['unordered']['samples']} cases against mpmath): "
+        "within 1 ulp of the exact inverse (% correctly rounded, i.e. within 0.5 ulp, in brackets) in "
+        f"{_pct_pair(split['analytic']['ulps'])} of cases for the analytic method (worst "
+        f"{split['analytic']['ulps']['max']:.3g} ulps), {_pct_pair(split['newton']['ulps'])} for Newton "
+        f"(worst {split['newton']['ulps']['max']:.3g}), {_pct_pair(split['fast']['ulps'])} for this "
         f"project's `fast` (worst {split['fast']['ulps']['max']:.3g}) and "
-        f"{split['accurate']['ulps']['within_1_ulp']:.1f} % for `accurate` (worst {split['accurate']['ulps']['max']:.3g}).",
+        f"{_pct_pair(split['accurate']['ulps'])} for `accurate` (worst {split['accurate']['ulps']['max']:.3g}).",
         "* **Fig. 4's base 3.146** is not explained by any of 24 natural readings (report, section 6).",
     ]
     return "\n".join(lines)

@@ -19,22 +19,52 @@
 
 Outside [u_first, u_last] the curve holds its end values.  ``inverse(y)``
 returns the u with s(u) = y (monotone keys and tangents only), by a segment
-search and the per-segment solver of :mod:`pchip.solver`; y beyond the
-range clamps to the end knots, and on a plateau the first u is returned.
+search and the per-segment solver of :mod:`pchip.solver` (correctly rounded
+t on the segment with ``method="accurate"``, then u = u_k + h_k t).  One
+rule covers every y the curve does not take: **y is clamped to the curve's
+range** -- a y beyond the first key's value gives the first knot, beyond the
+last key's value the last knot; for LPCHIP every key is positive, so y <= 0
+lies below the range and is clamped like any such y.  On a plateau (equal
+keys) spanning y the plateau's first u is returned; NaN gives NaN.
+
+The curve copies its keys and knots, so changing the caller's arrays
+afterwards does not change it; its tables (tangents, the segment search's
+keys) are computed once, at construction.
 """
 from __future__ import annotations
 
 import numpy as np
 
+from typing import NamedTuple
+
+from .backend import NUMPY
 from .hermite import TANGENT_RULES, hermite
-from .solver import METHODS, solve_hermite
+from .solver import DEFAULT_METHOD, check_method, solve_hermite
+from .validation import real_array
+
+__all__ = ["Spline", "InverseTables"]
+
+
+class InverseTables(NamedTuple):
+    """What the inverse needs of a monotone curve: one entry per key or segment.
+
+    keys (log-values for LPCHIP), search (keys oriented increasing), the
+    segments' left and right tangents (in units of the segment), knots, steps.
+    """
+
+    keys: object
+    search: object
+    m_left: object
+    m_right: object
+    knots: object
+    steps: object
 
 
 class Spline:
     """A piecewise cubic Hermite curve through keys (see the module docstring)."""
 
     def __init__(self, values, knots=None, tangents="monotone", log=False):
-        values = np.asarray(values, dtype=float)
+        values = np.array(real_array("values", values), dtype=float)   # a copy
         if values.ndim != 1:
             raise ValueError(f"values must be one-dimensional, got shape {values.shape}")
         if values.size < 2:
@@ -48,7 +78,7 @@ class Spline:
         if knots is None:
             knots_arr = np.arange(values.size, dtype=float)
         else:
-            knots_arr = np.asarray(knots, dtype=float)
+            knots_arr = np.array(real_array("knots", knots), dtype=float)
             if knots_arr.shape != values.shape:
                 raise ValueError(f"knots and values differ in length: {knots_arr.shape} vs {values.shape}")
             if not np.all(np.isfinite(knots_arr)):
@@ -70,6 +100,13 @@ class Spline:
             m = _knot_tangents(keys, h, tangents)
             self._m_left, self._m_right = h * m[:-1], h * m[1:]
         self._h = h
+        for array in (self.values, self.knots, self._keys, self._m_left, self._m_right, self._h):
+            array.flags.writeable = False
+        self._monotone = bool(self.tangents == "monotone" and (np.all(np.diff(keys) >= 0)
+                                                              or np.all(np.diff(keys) <= 0)))
+        self._decreasing = bool(keys[-1] < keys[0])
+        self._tables = InverseTables(keys, -keys if self._decreasing else keys,
+                                     self._m_left, self._m_right, self.knots, self._h)
 
     def __repr__(self):
         kind = "LPCHIP" if self.log else "PCHIP"
@@ -93,53 +130,73 @@ class Spline:
 
     def is_monotone(self):
         """True when the keys never change direction and the tangents are monotone."""
-        d = np.diff(self._keys)
-        return self.tangents == "monotone" and (np.all(d >= 0) or np.all(d <= 0))
+        return self._monotone
 
-    def inverse(self, y, method="accurate", backend="numpy"):
-        """The u with s(u) = y, for arrays of y (see the module docstring).
+    @property
+    def inverse_tables(self):
+        """The :class:`InverseTables` of this curve (read-only arrays)."""
+        return self._tables
 
-        ``method`` is the per-segment solver's ("accurate": within 1 ulp of the
-        segment's exact inverse; "fast").  ``backend="jax"`` runs the segment
-        search and the solver in JAX (float64) and returns a JAX array.
+    def inverse(self, y, *, method=DEFAULT_METHOD, backend="numpy"):
+        """The u with s(u) = y (see the module docstring for the clamping rule).
+
+        ``method`` is the per-segment solver's: "accurate" (the default; t
+        correctly rounded on its segment) or "fast".  ``backend="jax"`` runs
+        the segment search and the solver in JAX (float64) and returns a JAX
+        array.  Raises ``ValueError`` for a curve that is not monotone,
+        ``TypeError`` for a y that is not real.
         """
-        if method not in METHODS:
-            raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+        check_method(method)
         if backend not in ("numpy", "jax"):
             raise ValueError(f"backend must be 'numpy' or 'jax', got {backend!r}")
         if not self.is_monotone():
             raise ValueError("inverse needs monotone keys and tangents='monotone'")
         if backend == "jax":
             from . import jax as pj
-            return pj.spline_inverse(self._inverse_tables(), y, method=method, log=self.log,
-                                     uniform=self.uniform, decreasing=self._decreasing())
-        y = np.asarray(y, dtype=float)
+            return pj.spline_inverse(self._tables, y, method=method, log=self.log,
+                                     uniform=self.uniform, decreasing=self._decreasing)
+        y = real_array("y", y)
         with np.errstate(all="ignore"):
-            u = _inverse(np, self._inverse_tables(), y, method, self.log, self.uniform,
-                         self._decreasing())
+            k, t = _locate(NUMPY, self._tables, y, method, self.log, self._decreasing)
+            u = _to_u(NUMPY, self._tables, k, t, self.uniform)
         return u if u.ndim else float(u)
 
-    def _decreasing(self):
-        return bool(self._keys[-1] < self._keys[0])
+    def locate(self, y, *, method=DEFAULT_METHOD):
+        """(k, t): the segment index and the segment's parameter of :meth:`inverse`.
 
-    def _inverse_tables(self):
-        """(keys, search keys, left tangents, right tangents, knots, steps) for inversion."""
-        keys = self._keys
-        search = -keys if self._decreasing() else keys
-        return keys, search, self._m_left, self._m_right, self.knots, self._h
+        u = knots[k] + steps[k] t; t is what the per-segment solver returns (NumPy).
+        """
+        check_method(method)
+        if not self.is_monotone():
+            raise ValueError("inverse needs monotone keys and tangents='monotone'")
+        with np.errstate(all="ignore"):
+            return _locate(NUMPY, self._tables, real_array("y", y), method, self.log, self._decreasing)
 
 
-def _inverse(xp, tables, y, method, log, uniform, decreasing):
-    """Segment search plus the per-segment inverse, in the array namespace ``xp``."""
-    keys, search, m_left, m_right, knots, h = tables
-    w = xp.log(y) if log else y
+def _locate(be, tables, y, method, log, decreasing):
+    """Segment search plus the per-segment inverse: (k, t), in backend ``be``."""
+    xp = be.xp
+    keys, search, m_left, m_right = tables.keys, tables.search, tables.m_left, tables.m_right
+    # LPCHIP: y <= 0 is below every (positive) key: -inf clamps it.
+    w = xp.where(y > 0, xp.log(xp.where(y > 0, y, 1.0)), -xp.inf) if log else y
+    w = xp.where(xp.isnan(y), xp.nan, w)
     target = -w if decreasing else w
     k = xp.clip(xp.searchsorted(search, target, side="left") - 1, 0, keys.shape[0] - 2)
-    t = solve_hermite(xp, keys[k], keys[k + 1], m_left[k], m_right[k], w, method=method)
+    t = solve_hermite(be, keys[k], keys[k + 1], m_left[k], m_right[k], w, method=method)
     # Keep the first u of a plateau that spans the target.
     t = xp.where(keys[k] == keys[k + 1], 0.0, t)
-    u = knots[k] + t if uniform else knots[k] + h[k] * t
-    return xp.where(xp.isnan(w), xp.nan, u)
+    return k, t
+
+
+def _to_u(be, tables, k, t, uniform):
+    u = tables.knots[k] + t if uniform else tables.knots[k] + tables.steps[k] * t
+    return be.xp.where(be.xp.isnan(t), be.xp.nan, u)
+
+
+def _inverse(be, tables, y, method, log, uniform, decreasing):
+    """Segment search plus the per-segment inverse, in backend ``be`` (u values)."""
+    k, t = _locate(be, tables, y, method, log, decreasing)
+    return _to_u(be, tables, k, t, uniform)
 
 
 def _uniform_tangents(keys, rule):

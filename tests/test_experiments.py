@@ -44,6 +44,34 @@ def test_error_split_small():
     assert s["methods"]["fast"]["ulps"]["q50"] <= 1.0
     assert s["methods"]["analytic"]["ulps"]["max"] > s["methods"]["accurate"]["ulps"]["max"]
     assert s["arrays"]["analytic"].shape == (300,)
+    for m, r in s["methods"].items():
+        u = r["ulps"]
+        assert {"within_1_ulp", "correctly_rounded"} <= set(u)
+        assert 0.0 <= u["correctly_rounded"] <= u["within_1_ulp"] <= 100.0
+        a = s["arrays"][m]
+        assert u["correctly_rounded"] == pytest.approx(100.0 * np.mean(a <= 0.5))
+        assert "correctly_rounded" not in r["eps_abs"]
+    assert "correctly_rounded" not in s["forward_abs"]
+    # the errors are exact, not whole ulps
+    assert np.mean(s["arrays"]["fast"] != np.round(s["arrays"]["fast"])) > 0.5
+
+
+def test_summary_keys():
+    u = experiments._summary([0.0, 0.25, 0.5, 0.75, 1.0, 3.0])
+    assert u["correctly_rounded"] == pytest.approx(50.0)
+    assert u["within_1_ulp"] == pytest.approx(100.0 * 5 / 6)
+    assert u["correctly_rounded"] <= u["within_1_ulp"]
+    assert "within_1_ulp" not in experiments._summary([1e-17, 2e-17], in_ulps=False)
+
+
+def test_split_section_renders_correctly_rounded():
+    from pchip import report
+    s = experiments.error_split("increasing", 200, seed=2)
+    s = {k: v for k, v in s.items() if k != "arrays"}
+    text = report._split_section({"increasing": s}, lambda name: name)
+    assert "correctly rounded (%)" in text and "within 1 ulp (%)" in text
+    row = next(line for line in text.splitlines() if line.startswith("| accurate |"))
+    assert report._fmt(s["methods"]["accurate"]["ulps"]["correctly_rounded"], 2) in row
 
 
 def test_compiled_listing_matches_the_mirror():

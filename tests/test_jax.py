@@ -82,12 +82,20 @@ def test_spline_inverse_jax_backend():
 @pytest.mark.parametrize("method", ["fast", "accurate"])
 def test_solver_compiles_to_one_fused_loop(method):
     # What makes it fast (benchmarks/run.py): XLA:CPU fuses the whole solver
-    # into one loop, so each input is read once and t written once.
+    # into one loop, so each input is read once and t written once.  The
+    # accurate method then only tests that loop's output for undecided
+    # elements (a compare and a reduction) and branches to the host fallback.
     args = [jax.ShapeDtypeStruct((4096,), jnp.float64)] * 5
-    for entry in (pj.inverse.top_level, pj.inverse.nested):
+    for entry in (pj._inverse_jit.top_level, pj._inverse_jit.nested):
         text = entry.lower(*args, method=method).compile().as_text()
         entry_body = text[text.index("ENTRY"):]
-        assert entry_body.count(" fusion(") == 1, method
+        fusions = [line for line in entry_body.splitlines() if " fusion(" in line]
+        reading_inputs = [line for line in fusions if "%x0" in line.split("fusion(", 1)[1]]
+        assert len(reading_inputs) == 1, method
+        if method == "fast":
+            assert len(fusions) == 1
+        else:
+            assert entry_body.count("conditional(") == 1
 
 
 def test_inside_a_users_jit_and_vmap():
@@ -105,7 +113,29 @@ def test_subnormal_data_is_rescaled_exactly():
     assert float(pj.inverse(*x, method="accurate")) == inverse(*x, method="accurate")
     fast = inverse(*x, method="fast")
     assert abs(float(pj.inverse(*x, method="fast")) - fast) <= 4 * np.spacing(fast)
-    # What flush-to-zero cannot represent: a subnormal t (documented in pchip.jax).
-    t_star = 1e-310                                   # the segment is linear: t = y
-    assert abs(inverse(-1.0, 0.0, 1.0, 2.0, t_star, method="accurate") - t_star) <= 5e-324
-    assert float(pj.inverse(-1.0, 0.0, 1.0, 2.0, t_star, method="accurate")) == 0.0
+
+
+@pytest.mark.parametrize("y", [2.0 ** -1022, 2.0 ** -1023, 1e-310, 5e-324])
+def test_flush_to_zero_boundary(y):
+    # The linear segment P(t) = t: the exact root is y itself.  accurate is
+    # exact in JAX too (its fallback runs on the host); fast reads a
+    # difference y - x1 below 2^-1022 as 0 (the documented limit of pchip.jax).
+    args = (-1.0, 0.0, 1.0, 2.0, y)
+    assert inverse(*args) == y and float(pj.inverse(*args)) == y
+    assert inverse(*args, method="fast") == y
+    assert float(pj.inverse(*args, method="fast")) == (y if y >= 2.0 ** -1022 else 0.0)
+    # A flat end (m1 = 0): the root sqrt(y / 3) is a normal double.
+    flat = (0.0, 0.0, 1.0, 1.0, y)
+    assert float(pj.inverse(*flat)) == inverse(*flat) > 1e-170
+    assert float(pj.inverse(*flat, method="fast")) == (
+        pytest.approx(inverse(*flat), rel=1e-15) if y >= 2.0 ** -1022 else 0.0)
+
+
+def test_method_is_keyword_only_and_arguments_are_real():
+    with pytest.raises(TypeError):
+        pj.inverse(0.0, 1.0, 2.0, 3.0, 1.5, "fast")
+    for bad in (None, "1.5", 1.5 + 0j, jnp.asarray(1.5 + 0j)):
+        with pytest.raises(TypeError, match="y"):
+            pj.inverse(0.0, 1.0, 2.0, 3.0, bad)
+    with pytest.raises(ValueError, match="method"):
+        pj.inverse(0.0, 1.0, 2.0, 3.0, 1.5, method="exact")

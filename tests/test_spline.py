@@ -127,3 +127,45 @@ def test_inverse_refuses_non_monotone_curves():
         Spline([0.0, 2.0, 1.0]).inverse(0.5)
     with pytest.raises(ValueError, match="monotone"):
         Spline([0.0, 1.0, 2.0], tangents="regular").inverse(0.5)
+
+
+def test_the_curve_copies_its_keys():
+    v = np.array([0.0, 1.0, 3.0, 4.0])
+    u = np.array([0.0, 1.0, 2.5, 3.0])
+    s, sk = Spline(v), Spline(v, knots=u)
+    before = (s(1.5), s.inverse(2.0), sk(1.5), sk.inverse(2.0))
+    v[1], u[1] = 2.9, 2.4                     # the caller edits its arrays afterwards
+    assert (s(1.5), s.inverse(2.0), sk(1.5), sk.inverse(2.0)) == before
+    with pytest.raises(ValueError):
+        s.values[0] = 7.0                     # and the curve's own are read-only
+
+
+@pytest.mark.parametrize("values, log", [([1.0, 2.0, 4.0, 8.0], False), ([8.0, 4.0, 2.0, 1.0], False),
+                                          ([1.0, 2.0, 4.0, 8.0], True), ([8.0, 4.0, 2.0, 1.0], True)])
+def test_one_clamping_rule_for_every_y_the_curve_does_not_take(values, log):
+    s = Spline(values, log=log)
+    first, last = 0.0, 3.0
+    low, high = (first, last) if values[0] < values[-1] else (last, first)
+    below = [0.5, -np.inf] + ([0.0, -1.0] if log else [])   # LPCHIP: y <= 0 is below every key
+    assert all(s.inverse(y) == low for y in below)
+    assert s.inverse(100.0) == high and s.inverse(np.inf) == high
+    assert s.inverse(values[0]) == first and s.inverse(values[-1]) == last
+    assert math.isnan(s.inverse(math.nan))
+
+
+def test_plateau_gives_its_first_u():
+    s = Spline([0.0, 1.0, 1.0, 1.0, 2.0])
+    assert s.inverse(1.0) == 1.0
+    s = Spline([2.0, 1.0, 1.0, 0.0])
+    assert s.inverse(1.0) == 1.0
+
+
+def test_inverse_arguments():
+    s = Spline([0.0, 1.0, 2.0])
+    with pytest.raises(TypeError):
+        s.inverse(0.5, "fast")                 # method is keyword-only
+    for bad in (None, "0.5", 0.5 + 1j, [0.5, "a"]):
+        with pytest.raises(TypeError, match="y"):
+            s.inverse(bad)
+    with pytest.raises(ValueError, match="method"):
+        s.inverse(0.5, method="exact")

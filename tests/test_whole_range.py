@@ -1,0 +1,263 @@
+"""The certified inverse over the whole double range, against the exact oracle.
+
+``tests/oracle.py`` decides the exact residual's sign with integers and
+Fractions; it shares no code with the solver.  ``accurate`` must return the
+double nearest the exact root (ties to even); ``fast`` must be within 8 ulps
+of it, in [0, 1] and never NaN.  The inputs span every finite double:
+log-uniform magnitudes of both signs, sorted and unsorted keys, far-apart
+neighbours, y within a few ulps of a key or at a log-uniform fraction of
+the span, subnormals (``pchip.sampling.whole_range`` and
+``tests/strategies.py``).
+"""
+import math
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import oracle
+import strategies
+from pchip import Spline, exact, inverse, paper, solver
+from pchip import jax as pj
+from pchip.backend import NUMPY
+from pchip.sampling import adversarial, sample, whole_range
+
+#: The seeded sample of `make test`: its size and seed alone decide it.
+SAMPLE_SIZE = 100_000
+
+
+@pytest.fixture(scope="module")
+def sample_cases():
+    return whole_range(SAMPLE_SIZE, np.random.default_rng(2026))
+
+
+@pytest.fixture(scope="module")
+def accurate_results(sample_cases):
+    return inverse(*sample_cases)
+
+
+def test_whole_range_sample_accurate_is_correctly_rounded(sample_cases, accurate_results):
+    bad = [i for i, (c, t) in enumerate(zip(sample_cases.T.tolist(), accurate_results.tolist()))
+           if not oracle.is_correctly_rounded(*c, t)]
+    assert not bad, [tuple(sample_cases[:, i]) for i in bad[:5]]
+
+
+def test_whole_range_sample_fast_within_8_ulps(sample_cases):
+    t = inverse(*sample_cases, method="fast")
+    assert np.all((t >= 0) & (t <= 1))               # never NaN, never outside
+    bad = [i for i, (c, ti) in enumerate(zip(sample_cases.T.tolist(), t.tolist()))
+           if not oracle.within_ulps(*c, ti, 8)]
+    assert not bad, [tuple(sample_cases[:, i]) for i in bad[:5]]
+
+
+def test_whole_range_sample_jax_accurate_is_numpy_bit_for_bit(sample_cases, accurate_results):
+    assert np.array_equal(np.asarray(pj.inverse(*sample_cases)), accurate_results)
+
+
+def _flushed_by_xla(c, t_exact):
+    """Whether XLA's flush to zero touches this case in `fast` (pchip.jax's limits):
+    a subnormal root (returned as 0), or a subnormal input, y - x1 or x2 - y in
+    a segment that the solver does not rescale (max(|x1|, |x2|) >= 2^-960)."""
+    x0, x1, x2, x3, y = c
+    if 0 < t_exact < 2.0 ** -1022:
+        return True
+    if max(abs(x1), abs(x2)) < 2.0 ** -960:
+        return False
+    small = [v for v in (x0, x1, x2, x3, y, y - x1, x2 - y) if v != 0 and abs(v) < 2.0 ** -1022]
+    return bool(small)
+
+
+def test_whole_range_sample_jax_fast_within_8_ulps_outside_the_flush_limit(sample_cases,
+                                                                           accurate_results):
+    t = np.asarray(pj.inverse(*sample_cases, method="fast"))
+    assert np.all((t >= 0) & (t <= 1))
+    bad = [i for i, (c, ti, te) in enumerate(zip(sample_cases.T.tolist(), t.tolist(), accurate_results))
+           if not _flushed_by_xla(c, te) and not oracle.within_ulps(*c, ti, 8)]
+    assert not bad, [tuple(sample_cases[:, i]) for i in bad[:5]]
+
+
+# --- hypothesis: whole-range properties with a larger budget ------------------
+
+BACKENDS = {"numpy": inverse, "jax": lambda *a, method: float(pj.inverse(*a, method=method))}
+
+
+@settings(max_examples=1500)
+@given(strategies.segments())
+def test_accurate_is_correctly_rounded_everywhere(case):
+    assert oracle.is_correctly_rounded(*case, inverse(*case))
+
+
+@settings(max_examples=1500)
+@given(strategies.segments())
+def test_fast_is_within_8_ulps_everywhere(case):
+    t = inverse(*case, method="fast")
+    assert 0.0 <= t <= 1.0 and oracle.within_ulps(*case, t, 8)
+
+
+@settings(max_examples=300)
+@given(strategies.segments())
+def test_jax_accurate_is_correctly_rounded_everywhere(case):
+    assert oracle.is_correctly_rounded(*case, float(pj.inverse(*case)))
+
+
+@settings(max_examples=1000)
+@given(strategies.hermite_segments(), st.sampled_from(["fast", "accurate"]))
+def test_hermite_segments_with_tangents_up_to_3(case, method):
+    with np.errstate(all="ignore"):
+        t = solver.solve_hermite(NUMPY, *(np.array([v]) for v in case), method=method)[0]
+    if method == "accurate":
+        assert oracle.is_correctly_rounded_hermite(*case, t)
+        return
+    assert 0.0 <= t <= 1.0
+    # fast's 8-ulp bound holds in the PCHIP range (tangent ratios <= 2); near
+    # a ratio of 3 beside a flat end the rounded ratios' cancellation in
+    # 3 - 2 alpha - beta dominates (see pchip.solver.solve_hermite).
+    x1, x2, m1, m2, _ = case
+    d1 = Fraction(x2) - Fraction(x1)
+    if d1 and Fraction(m1) / d1 <= 2 and Fraction(m2) / d1 <= 2:
+        assert oracle.within_ulps_hermite(*case, t, 8)
+
+
+def _exact_scaling(values, k):
+    """values * 2^k when every product is an exact double, else None."""
+    try:
+        out = [math.ldexp(v, k) for v in values]
+        exact = all(math.ldexp(o, -k) == v for o, v in zip(out, values))
+    except OverflowError:
+        return None
+    return out if exact else None
+
+
+@st.composite
+def _scaled_to_an_end(draw):
+    """A segment and a power of two taking max(|x1|, |x2|) above 2^1000 or below
+    2^-960: the solvers' rescaling branches, entered from either end."""
+    case = draw(strategies.segments())
+    big = max(abs(case[1]), abs(case[2]))
+    if big == 0 or not math.isfinite(big):
+        return case, 0
+    e = math.frexp(big)[1]
+    target = draw(st.one_of(st.integers(1001, 1024), st.integers(-1073, -961)))
+    return case, target - e
+
+
+@settings(max_examples=1000)
+@given(_scaled_to_an_end(), st.sampled_from(list(BACKENDS)))
+def test_accurate_is_bit_identical_under_exact_power_of_two_scaling(scaled, backend):
+    case, k = scaled
+    moved = _exact_scaling(case, k)
+    if moved is None:
+        return
+    # Correct rounding makes t a function of the exact root, which scaling keeps.
+    assert BACKENDS[backend](*moved, method="accurate") == BACKENDS[backend](*case, method="accurate")
+
+
+@settings(max_examples=1000)
+@given(_scaled_to_an_end())
+def test_fast_is_within_8_ulps_after_scaling_to_either_end(scaled):
+    case, k = scaled
+    moved = _exact_scaling(case, k)
+    if moved is None:
+        return
+    t = inverse(*moved, method="fast")
+    assert 0.0 <= t <= 1.0 and oracle.within_ulps(*moved, t, 8)
+
+
+# --- hand-worked cases -------------------------------------------------------
+
+@pytest.mark.parametrize("method", ["fast", "accurate"])
+@pytest.mark.parametrize("backend", list(BACKENDS))
+def test_the_reported_failures(method, backend):
+    solve = BACKENDS[backend]
+    assert solve(-1e300, 0.0, 0.01, 0.02, 0.005, method=method) == pytest.approx(0.3522011287389576, rel=1e-15)
+    assert solve(0.0, 0.01, 0.02, 1e300, 0.015, method=method) == pytest.approx(0.6477988712610423, rel=1e-15)
+    # y - x1 tiny against the span: the exact root is a normal double.
+    assert solve(0.0, 0.0, 1e300, 1e300, 1e-30, method=method) == pytest.approx(5.773502691896258e-166, rel=1e-15)
+    if method == "accurate":
+        assert solve(-1e300, 0.0, 0.01, 0.02, 0.005, method=method) == oracle.expected(
+            -1e300, 0.0, 0.01, 0.02, 0.005)
+
+
+def test_ties_round_to_even():
+    # P(t) = 2t: y = 2^-1074 puts the root at 2^-1075, halfway between 0 and 2^-1074.
+    assert inverse(-2.0, 0.0, 2.0, 4.0, 5e-324) == 0.0
+    assert inverse(-2.0, 0.0, 2.0, 4.0, 1.5e-323) == 1e-323          # 1.5 ulps -> even 2
+    assert inverse(-1.0, 0.0, 1.0, 2.0, 5e-324) == 5e-324            # P(t) = t: exact
+
+
+# --- the scalar route, the certificate's reach, Spline.inverse ----------------
+
+def _mixed_cases():
+    rng = np.random.default_rng(8)
+    x, t0 = sample("unordered", 3000, rng)
+    return np.hstack([whole_range(5000, rng), adversarial(), np.vstack([x, paper.pchip(*x, t0)])])
+
+
+def test_python_floats_give_the_array_route_bits():
+    cases = _mixed_cases()
+    assert cases.shape[1] >= 10_000 - 1200
+    for method in ("fast", "accurate"):
+        arrays = inverse(*cases, method=method)
+        scalars = np.array([inverse(*c, method=method) for c in cases.T.tolist()])
+        assert np.array_equal(arrays.view(np.int64), scalars.view(np.int64)), method
+
+
+def test_the_certificate_decides_ordinary_data(monkeypatch):
+    # The exact fallback is for near-ties and extreme magnitudes: on random
+    # and adversarial data the double-double certificate decides everything.
+    calls = []
+    real = exact.pchip_roots
+    monkeypatch.setattr(exact, "pchip_roots", lambda *a: calls.append(a[0].size) or real(*a))
+    rng = np.random.default_rng(3)
+    for distribution in ("unordered", "increasing"):
+        x, t0 = sample(distribution, 20_000, rng)
+        inverse(*x, paper.pchip(*x, t0))
+    inverse(*adversarial())
+    assert sum(calls) == 0
+
+
+def test_the_fallback_settles_what_the_certificate_cannot(monkeypatch):
+    calls = []
+    real = exact.pchip_roots
+    monkeypatch.setattr(exact, "pchip_roots", lambda *a: calls.append(a[0].size) or real(*a))
+    assert inverse(-2.0, 0.0, 2.0, 4.0, 5e-324) == 0.0              # an exact tie
+    assert sum(calls) == 1
+
+
+def _monotone_curves():
+    rng = np.random.default_rng(11)
+    for _ in range(12):
+        n = int(rng.integers(2, 9))
+        steps = rng.uniform(0, 1, n - 1) * 10.0 ** rng.uniform(-300, 300, n - 1)
+        steps[rng.random(n - 1) < 0.2] = 0.0
+        keys = np.cumsum(np.concatenate([[rng.normal() * 10.0 ** rng.uniform(-5, 5)], steps]))
+        if not np.all(np.isfinite(keys)) or keys[-1] == keys[0]:
+            continue
+        knots = np.cumsum(rng.uniform(0.01, 3.0, n))
+        yield Spline(keys)
+        yield Spline(-keys, knots=knots)
+        if keys[0] > 0:
+            yield Spline(keys, log=True)
+
+
+def test_spline_inverse_is_correctly_rounded_segment_by_segment():
+    rng = np.random.default_rng(12)
+    checked = 0
+    for curve in _monotone_curves():
+        tables = curve.inverse_tables
+        lo, hi = sorted((curve.values[0], curve.values[-1]))
+        y = np.concatenate([rng.uniform(lo, hi, 60), curve.values])
+        k, t = curve.locate(y)
+        w = np.log(y) if curve.log else y
+        for ki, ti, wi in zip(k.tolist(), t.tolist(), w.tolist()):
+            if tables.keys[ki] == tables.keys[ki + 1]:
+                continue                                   # a plateau: its first u
+            assert oracle.is_correctly_rounded_hermite(
+                tables.keys[ki], tables.keys[ki + 1], tables.m_left[ki], tables.m_right[ki], wi, ti)
+            checked += 1
+        u = curve.inverse(y)
+        assert np.array_equal(u, np.where(np.isnan(t), np.nan, (
+            tables.knots[k] + t if curve.uniform else tables.knots[k] + tables.steps[k] * t)))
+    assert checked > 500
