@@ -114,34 +114,31 @@ def _start(be, s, a, b):
     return be.clip(g, 0.0, 1.0)
 
 
-def _step(be, t, r, dp, lo, hi, dpp=None):
-    """One safeguarded Newton (or, given ``dpp``, Halley) step inside [lo, hi]."""
-    lo = be.where(r < 0, t, lo)
-    hi = be.where(r > 0, t, hi)
-    if dpp is None:
-        t_new = t - be.divide(r, dp)
-    else:
-        t_new = t - be.divide(2.0 * r * dp, 2.0 * dp * dp - r * dpp)
-    # A step of a few ulps is converged and taken as is, so that rounding noise
-    # in the residual's sign near the root never triggers a bisection jump.
-    tiny = be.abs(t_new - t) <= _CONVERGED * be.abs(t)
-    inside = tiny | ((t_new >= lo) & (t_new <= hi))
-    t_new = be.where(inside, t_new, 0.5 * (lo + hi))
-    return be.where(r == 0, t, t_new), lo, hi
-
-
 def _halley(be, s, a, b, iterations):
-    """Solve a t + c2 t^2 + c3 t^3 = s (0 < s <= 1/2) by safeguarded Halley steps."""
+    """Solve a t + c2 t^2 + c3 t^3 = s (0 < s <= 1/2) by safeguarded Halley steps.
+
+    Each step keeps a bracket [lo, hi] from the residual's sign; a step
+    leaving it is replaced by bisection.  A step of a few ulps counts as
+    converged and is taken as is, so that rounding noise in the residual's
+    sign near the root never triggers a bisection jump.
+    """
     c2 = 3.0 - 2.0 * a - b
     c3 = (a + b) - 2.0
+    c2_2, c3_3, c3_6 = 2.0 * c2, 3.0 * c3, 6.0 * c3
+    where, divide, absolute = be.where, be.divide, be.abs
     t = _start(be, s, a, b)
     lo = 0.0 * t
     hi = lo + 1.0
     for _ in range(iterations):
         r = t * (a + t * (c2 + t * c3)) - s
-        dp = a + t * (2.0 * c2 + 3.0 * c3 * t)
-        dpp = 2.0 * c2 + 6.0 * c3 * t
-        t, lo, hi = _step(be, t, r, dp, lo, hi, dpp)
+        dp = a + t * (c2_2 + c3_3 * t)
+        dpp = c2_2 + c3_6 * t
+        lo = where(r < 0, t, lo)
+        hi = where(r > 0, t, hi)
+        t_new = t - divide(2.0 * r * dp, 2.0 * dp * dp - r * dpp)
+        converged = absolute(t_new - t) <= _CONVERGED * absolute(t)
+        inside = converged | ((t_new >= lo) & (t_new <= hi))
+        t = where(r == 0, t, where(inside, t_new, 0.5 * (lo + hi)))
     return t
 
 
@@ -174,25 +171,26 @@ def _solve_ratios(be, x1, x2, y, scaled, alpha, beta, iterations):
     target, d1 = k2 - k1, its reciprocal, and the mask of data scaled down
     (where a tiny y - x1 is taken from the unscaled values instead).
     """
+    where = be.where
     k1, k2, ky, d1, inv_d1, down = scaled
     n_lo = ky - k1
     mirror = n_lo * inv_d1 > 0.5
-    n = be.where(mirror, k2 - ky, n_lo)
-    a = be.where(mirror, beta, alpha)
-    b = be.where(mirror, alpha, beta)
+    n = where(mirror, k2 - ky, n_lo)
+    a = where(mirror, beta, alpha)
+    b = where(mirror, alpha, beta)
     s = n * inv_d1
     t = _halley(be, s, a, b, iterations)
     # Targets below the double range, as mantissa and exponent (an element
     # outside `maybe` has s >= 2^-890, so it is not tiny: skipping is exact).
     maybe = down | (be.abs(s) < 2.0 ** -890)
     if be.some(maybe):
-        raw = be.where(mirror, x2 - y, y - x1)
+        raw = where(mirror, x2 - y, y - x1)
         use_raw = down & be.isfinite(raw)
-        n_m, n_e = be.frexp(be.where(use_raw, raw, n))
+        n_m, n_e = be.frexp(where(use_raw, raw, n))
         d_m, d_e = be.frexp(d1)
         s_e = n_e - d_e - be.exponent_where(use_raw, 64, 0)
-        t = be.where(s_e < _TINY_S, _tiny_root(be, be.divide(n_m, d_m), s_e, a, b), t)
-    return be.clip(be.where(mirror, 1.0 - t, t), 0.0, 1.0)
+        t = where(s_e < _TINY_S, _tiny_root(be, be.divide(n_m, d_m), s_e, a, b), t)
+    return be.clip(where(mirror, 1.0 - t, t), 0.0, 1.0)
 
 
 def _fast_pchip(be, x0, x1, x2, x3, y, iterations):
@@ -213,17 +211,16 @@ def _fast_hermite(be, x1, x2, m1, m2, y, iterations):
 
 def _conventions(be, x1, x2, y, *others):
     """(mask, value) of the inversions the conventions settle (on the unscaled inputs)."""
+    where, le, isnan = be.where, be.less_equal, be.isnan
     up = be.less(x1, x2)
-    below = be.where(up, be.less_equal(y, x1), be.less_equal(x1, y))
-    above = be.where(up, be.less_equal(x2, y), be.less_equal(y, x2))
-    value = be.where(below, 0.0, 1.0)
-    equal = be.equal(x1, x2)
-    value = be.where(equal, 0.5, value)
-    nan = be.isnan(y) | be.logical_not(be.isfinite(x1) & be.isfinite(x2))
+    below = where(up, le(y, x1), le(x1, y))
+    above = where(up, le(x2, y), le(y, x2))
+    same = be.equal(x1, x2)
+    value = where(same, 0.5, where(below, 0.0, 1.0))
+    nan = isnan(y) | be.logical_not(be.isfinite(x1) & be.isfinite(x2))
     for v in others:
-        nan = nan | be.isnan(v)
-    value = be.where(nan, math.nan, value)
-    return below | above | equal | nan, value
+        nan = nan | isnan(v)
+    return below | above | same | nan, where(nan, math.nan, value)
 
 
 # --- the accurate method: a certificate of correct rounding ------------------
@@ -240,9 +237,10 @@ def _tangent_dd(be, seg, other, seg_split=None):
     formed with error-free products so that its cancellation is exact: about
     2^-100 relative accuracy.  ``seg_split = split(seg[0])`` may be passed.
     """
+    where = be.where
     cap = 2.0 ** 110 * seg[0]
     far = other[0] > cap
-    other = (be.where(far, cap, other[0]), be.where(far, 0.0, other[1]))
+    other = (where(far, cap, other[0]), where(far, 0.0, other[1]))
     S = ddm.dd_add_sloppy(other, seg)     # both > 0 where the tangent is not 0
     inv_S = be.reciprocal_fused(S[0])
     m = 2.0 * seg[0] * (other[0] * inv_S)
@@ -252,7 +250,7 @@ def _tangent_dd(be, seg, other, seg_split=None):
     numerator = (2.0 * p - q) + ((2.0 * e + 2.0 * cross) - f - m * S[1])
     hi, lo = ddm.quick_two_sum(m, numerator * inv_S)
     positive = other[0] > 0
-    return be.where(positive, hi, 0.0), be.where(positive, lo, 0.0)
+    return where(positive, hi, 0.0), where(positive, lo, 0.0)
 
 
 def _residual_dd(t, A, B, C, D):
@@ -292,6 +290,7 @@ def _certify(be, t0, x1, x2, m1, m2, y):
 
     Returns (t1, decided); undecided inversions go to :mod:`pchip.exact`.
     """
+    where, absolute, nextafter = be.where, be.abs, be.nextafter
     d1 = ddm.two_sum(x2, -x1)
     add = ddm.dd_add_sloppy
     A = add(add(m1, m2), ddm.dd_scale(d1, -2.0))
@@ -308,16 +307,16 @@ def _certify(be, t0, x1, x2, m1, m2, y):
         return s + (e + r_lo)
 
     t1 = be.clip(t0 - be.divide(r_hi + r_lo, dp), 0.0, 1.0)
-    t1 = be.where(be.isfinite(t1), t1, t0)
+    t1 = where(be.isfinite(t1), t1, t0)
     step = t1 - t0
-    r_up = residual_at(step + 0.5 * (be.nextafter(t1, 2.0) - t1))
-    r_down = residual_at(step + 0.5 * (be.nextafter(t1, -1.0) - t1))
-    abs_m1, abs_m2, d = be.abs(m1[0]), be.abs(m2[0]), d1[0]
-    M = be.abs(D[0]) + t1 * (abs_m1 + t1 * ((3.0 * d + 2.0 * abs_m1 + abs_m2)
+    r_up = residual_at(step + 0.5 * (nextafter(t1, 2.0) - t1))
+    r_down = residual_at(step + 0.5 * (nextafter(t1, -1.0) - t1))
+    abs_m1, abs_m2, d = absolute(m1[0]), absolute(m2[0]), d1[0]
+    M = absolute(D[0]) + t1 * (abs_m1 + t1 * ((3.0 * d + 2.0 * abs_m1 + abs_m2)
                                               + t1 * (2.0 * d + abs_m1 + abs_m2)))
     bound = _CERT_RELATIVE * M + _CERT_ABSOLUTE
     decided = ((r_down < -bound) & ((r_up > bound) | (t1 == 1.0))
-               & (t1 >= _CERT_SMALLEST_T) & (be.abs(step) <= _CERT_LARGEST_STEP * t0))
+               & (t1 >= _CERT_SMALLEST_T) & (absolute(step) <= _CERT_LARGEST_STEP * t0))
     return t1, decided
 
 
