@@ -6,7 +6,10 @@ Modules
 paper         the paper's equations and listings, faithfully (Eqs. 1-25, Figs. 7-11)
 hermite       the cubic Hermite basis and the tangent rules (Figs. 1-3)
 spline        keyframe curves: uniform or non-uniform PCHIP, LPCHIP, their inverse
-solver        the project's own inverse PCHIP (``pchip.inverse``): fast, or certified to 1 ulp
+solver        the project's own inverse PCHIP (``pchip.inverse``): fast, or correctly rounded
+backend       the solver's primitives for NumPy arrays and Python floats
+exact         the solver's exact fallback: the correctly rounded root by integer arithmetic
+validation    argument checks (real numbers only)
 doubledouble  error-free transformations for the certified solver
 jax           the JAX backend (enables float64 on import)
 reference     exact ground truth with mpmath

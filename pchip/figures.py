@@ -278,21 +278,29 @@ METHOD_STYLES = {"analytic": ("#c0392b", "-"), "newton": ("#e67e22", "--"),
                  "fast": ("#1f5fa8", "-."), "accurate": ("#27ae60", ":")}
 
 
+#: Errors below this (in ulps) are drawn at it on the log axis.
+ULP_FLOOR = 1e-3
+
+
 def ulp_histogram(splits):
-    """Cumulative distribution of |t - t*| in ulps, per method and distribution."""
+    """Cumulative distribution of |t - t*| in ulps (exact), per method and distribution.
+
+    The vertical line at 0.5 ulp separates the correctly rounded results.
+    """
     with plt.style.context(STYLE):
         fig, axes = plt.subplots(1, len(splits), figsize=(7.0, 2.6), sharey=True, layout="constrained")
         for ax, (dist, split) in zip(np.atleast_1d(axes), splits.items()):
             for m, (colour, style) in METHOD_STYLES.items():
                 ulps = np.sort(split["arrays"][m])
                 frac = 1.0 - np.arange(ulps.size) / ulps.size
-                ax.step(np.maximum(ulps, 0.5), frac, style, color=colour, where="post",
-                        label=f"{METHOD_LABELS[m]} (max {ulps[-1]:g} ulp)", linewidth=1.4)
+                ax.step(np.maximum(ulps, ULP_FLOOR), frac, style, color=colour, where="post",
+                        label=f"{METHOD_LABELS[m]} (max {ulps[-1]:.3g} ulp)", linewidth=1.4)
+            ax.axvline(0.5, color="black", linewidth=0.6)   # correctly rounded at or left of it
             ax.set_xscale("log")
             ax.set_yscale("log")
-            ax.set_xlim(0.5, None)
+            ax.set_xlim(ULP_FLOOR, None)
             ax.set_title(f"{dist} inputs ({split['samples']} cases)")
-            ax.set_xlabel(r"error $|t - t^*|$ in ulps of $t^*$ (0 drawn at 0.5)")
+            ax.set_xlabel(r"error $|t - t^*|$ in ulps of $t^*$ (line: 0.5 ulp; below $10^{-3}$ drawn at $10^{-3}$)")
         np.atleast_1d(axes)[0].set_ylabel("fraction of cases with error >= x")
         for ax in np.atleast_1d(axes):
             ax.legend(loc="upper right", fontsize=6)

@@ -27,15 +27,26 @@ Speed and numerics on XLA:CPU:
   times both).
 * XLA contracts ``a * b + c`` into fused multiply-adds, so ``fast`` results
   (and the paper's methods) may differ from NumPy's in the last few bits;
-  ``accurate`` results are certified either way and match NumPy's bit for
-  bit in ``tests/test_jax.py``; both methods are checked against mpmath on
-  both backends in ``tests/test_inverse.py``.
-* XLA:CPU flushes subnormal numbers to zero (JAX's documented behaviour).
-  The solver rebuilds subnormal inputs exactly when it scales them, so data
-  that is all tiny (even all subnormal) is solved as in NumPy; what cannot be
-  represented is a subnormal t (t < 2^-1022, returned as 0) and a value that
-  stays subnormal after scaling to the segment's magnitude (below 2^-1022
-  times it), which reads as 0.
+  ``accurate`` results are the correctly rounded doubles either way, the
+  same as NumPy's bit for bit (``tests/test_whole_range.py``).
+* ``accurate``'s undecided inversions (rare: near-ties and extreme
+  magnitudes, see :mod:`pchip.solver`) are settled on the host by
+  :mod:`pchip.exact` through ``jax.pure_callback``, inside a ``lax.cond``
+  taken only when the solver's loop flagged one.
+
+The flush-to-zero limits.  XLA:CPU reads subnormal operands and results as
+zero (JAX's documented behaviour).  ``accurate`` has no limit from it: its
+certificate works on values rescaled exactly (subnormal inputs are rebuilt
+from their mantissas), and whatever it cannot decide is settled exactly on
+the host, subnormal roots included.  ``fast`` has two, tested at their
+boundary in ``tests/test_jax.py`` and ``tests/test_whole_range.py``:
+
+* a root below 2^-1022 (a subnormal t) is returned as 0;
+* in a segment with max(|x1|, |x2|) >= 2^-960 (below it the solver rescales
+  by 2^128, exactly), a subnormal input, or a subnormal difference y - x1 or
+  x2 - y, reads as 0: with y - x1 below 2^-1022, t comes out 0 (the root of
+  the linear segment -1, 0, 1, 2 at y = 2^-1023 is 2^-1023; ``fast`` in JAX
+  gives 0).
 """
 from __future__ import annotations
 
@@ -171,7 +182,11 @@ class JaxBackend:
 
     @staticmethod
     def ldexp(v, k):
-        return _times_pow2(k, v)[0]
+        """v 2^k for normal v (|k| <= 2044), exact where the result is normal: two
+        factors built from exponent bits (XLA's own ldexp is a pow call)."""
+        k = jnp.clip(k, -2044, 2044)
+        half = k // 2
+        return v * _pow2(half) * _pow2(k - half)
 
     @staticmethod
     def less(a, b):

@@ -10,6 +10,7 @@ the span, subnormals (``pchip.sampling.whole_range`` and
 ``tests/strategies.py``).
 """
 import math
+import os
 from fractions import Fraction
 
 import numpy as np
@@ -24,8 +25,15 @@ from pchip import jax as pj
 from pchip.backend import NUMPY
 from pchip.sampling import adversarial, sample, whole_range
 
+#: PCHIP_TEST_BUDGET scales the sample and the example budgets below (1 in
+#: `make test`; the mutation run of the closing note used a smaller one).
+BUDGET = float(os.environ.get("PCHIP_TEST_BUDGET", "1"))
 #: The seeded sample of `make test`: its size and seed alone decide it.
-SAMPLE_SIZE = 100_000
+SAMPLE_SIZE = int(100_000 * BUDGET)
+
+
+def examples(n):
+    return max(20, int(n * BUDGET))
 
 
 @pytest.fixture(scope="module")
@@ -83,26 +91,26 @@ def test_whole_range_sample_jax_fast_within_8_ulps_outside_the_flush_limit(sampl
 BACKENDS = {"numpy": inverse, "jax": lambda *a, method: float(pj.inverse(*a, method=method))}
 
 
-@settings(max_examples=1500)
+@settings(max_examples=examples(1500))
 @given(strategies.segments())
 def test_accurate_is_correctly_rounded_everywhere(case):
     assert oracle.is_correctly_rounded(*case, inverse(*case))
 
 
-@settings(max_examples=1500)
+@settings(max_examples=examples(1500))
 @given(strategies.segments())
 def test_fast_is_within_8_ulps_everywhere(case):
     t = inverse(*case, method="fast")
     assert 0.0 <= t <= 1.0 and oracle.within_ulps(*case, t, 8)
 
 
-@settings(max_examples=300)
+@settings(max_examples=examples(300))
 @given(strategies.segments())
 def test_jax_accurate_is_correctly_rounded_everywhere(case):
     assert oracle.is_correctly_rounded(*case, float(pj.inverse(*case)))
 
 
-@settings(max_examples=1000)
+@settings(max_examples=examples(1000))
 @given(strategies.hermite_segments(), st.sampled_from(["fast", "accurate"]))
 def test_hermite_segments_with_tangents_up_to_3(case, method):
     with np.errstate(all="ignore"):
@@ -143,7 +151,7 @@ def _scaled_to_an_end(draw):
     return case, target - e
 
 
-@settings(max_examples=1000)
+@settings(max_examples=examples(1000))
 @given(_scaled_to_an_end(), st.sampled_from(list(BACKENDS)))
 def test_accurate_is_bit_identical_under_exact_power_of_two_scaling(scaled, backend):
     case, k = scaled
@@ -154,7 +162,7 @@ def test_accurate_is_bit_identical_under_exact_power_of_two_scaling(scaled, back
     assert BACKENDS[backend](*moved, method="accurate") == BACKENDS[backend](*case, method="accurate")
 
 
-@settings(max_examples=1000)
+@settings(max_examples=examples(1000))
 @given(_scaled_to_an_end())
 def test_fast_is_within_8_ulps_after_scaling_to_either_end(scaled):
     case, k = scaled
