@@ -192,7 +192,7 @@ def _split_section(splits, rel):
             "The paper's solvers lose accuracy where an end tangent is flat (m = 0, which the monotonic "
             "constraint produces whenever the neighbouring differences change sign) and t is near that end: "
             "there the cubic has a near-double root, Cardano's formula cancels and Newton converges slowly. "
-            "The project's `accurate` method is certified to 1 ulp (see the README, 'Beyond the paper')."]
+            "The project's `accurate` method returns the correctly rounded root, proven on every call (see the README, 'Beyond the paper')."]
     return "\n".join(out)
 
 

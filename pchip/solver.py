@@ -72,6 +72,9 @@ DEFAULT_METHOD = "accurate"
 #: accurate method's before its certificate (which needs t within 16 ulps).
 FAST_ITERATIONS = 3
 ACCURATE_ITERATIONS = 3
+#: Hermite segments may have tangent ratios up to 3 (knots), where Halley's
+#: steps start further away: one more keeps the certificate deciding them.
+HERMITE_ACCURATE_ITERATIONS = 4
 #: A step this small relative to t counts as converged.
 _CONVERGED = 2.0 ** -48
 #: s below 2^_TINY_S (as mantissa in (1/2, 2) and exponent) is solved by _tiny_root.
@@ -365,7 +368,7 @@ def solve_hermite(be, x1, x2, m1, m2, y, method=DEFAULT_METHOD):
     fixed, value = _conventions(be, x1, x2, y, m1, m2)
     if be.every(fixed):
         return value
-    iterations = ACCURATE_ITERATIONS if method == "accurate" else FAST_ITERATIONS
+    iterations = HERMITE_ACCURATE_ITERATIONS if method == "accurate" else FAST_ITERATIONS
     t = _fast_hermite(be, x1, x2, m1, m2, y, iterations)
     if method == "fast":
         return be.where(fixed, value, t)
@@ -398,4 +401,5 @@ def inverse(x0, x1, x2, x3, y, *, method=DEFAULT_METHOD):
         return solve(SCALAR, *scalars, method=method)
     arrays = real_arrays(("x0", "x1", "x2", "x3", "y"), args)
     with np.errstate(all="ignore"):
-        return solve(NUMPY, *arrays, method=method)
+        t = solve(NUMPY, *arrays, method=method)
+    return float(t) if t.ndim == 0 else t

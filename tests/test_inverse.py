@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from pchip import inverse, paper, reference
@@ -110,6 +110,7 @@ def test_power_of_two_scaling_is_bit_identical(x, frac, k, method, backend):
     y = x1 + frac * (x2 - x1)
     t = inverse(x0, x1, x2, x3, y, method=method)
     s = 2.0 ** k
+    assume(all((v * s) / s == v for v in (x0, x1, x2, x3, y)))   # y may be subnormal
     assert inverse(x0 * s, x1 * s, x2 * s, x3 * s, y * s, method=method) == t
 
 
@@ -120,3 +121,33 @@ def test_arrays_and_scalars_agree():
     for method in ("fast", "accurate"):
         arr = inverse(*x, y, method=method)
         assert all(inverse(*x[:, i], y[i], method=method) == arr[i] for i in range(0, 200, 9))
+
+
+def test_method_is_keyword_only_with_one_default():
+    import inspect
+
+    from pchip import Spline
+    for function in (inverse, pj.inverse, Spline.inverse):
+        parameter = inspect.signature(function).parameters["method"]
+        assert parameter.kind is inspect.Parameter.KEYWORD_ONLY and parameter.default == "accurate"
+    with pytest.raises(TypeError):
+        inverse(0.0, 1.0, 2.0, 3.0, 1.5, "fast")
+
+
+@pytest.mark.parametrize("bad", [None, "1.5", b"1.5", 1.5 + 0j, np.complex128(1.5), [1.5, None],
+                                 np.array(["a"]), object(), 10 ** 400])
+@pytest.mark.parametrize("position", range(5))
+def test_non_real_arguments_are_refused_by_name(bad, position):
+    args = [0.0, 1.0, 2.0, 3.0, 1.5]
+    args[position] = bad
+    name = ("x0", "x1", "x2", "x3", "y")[position]
+    with pytest.raises(TypeError, match=name):
+        inverse(*args)
+
+
+def test_real_scalars_of_every_kind_are_accepted():
+    expected = inverse(0.0, 1.0, 2.0, 3.0, 1.25)
+    for kind in (int, np.float32, np.float64, np.int64, np.longdouble):
+        assert inverse(kind(0), kind(1), kind(2), kind(3), 1.25) == expected
+    assert inverse(0, 1, 2, 3, np.array(1.25)) == expected        # 0-d arrays give floats too
+    assert isinstance(inverse(0, 1, 2, 3, np.array(1.25)), float)

@@ -212,18 +212,57 @@ def test_python_floats_give_the_array_route_bits():
         assert np.array_equal(arrays.view(np.int64), scalars.view(np.int64)), method
 
 
+def _count_fallbacks(monkeypatch):
+    calls = []
+    for name in ("pchip_roots", "hermite_roots"):
+        real = getattr(exact, name)
+        monkeypatch.setattr(exact, name, lambda *a, real=real: calls.append(a[0].size) or real(*a))
+    return calls
+
+
+def _far_neighbours(n, rng):
+    """Moderate segments with one neighbour 1e280..1e307 away (either side)."""
+    x1 = rng.uniform(-1, 1, n)
+    x2 = x1 + rng.uniform(1e-3, 1, n)
+    far = 10.0 ** rng.uniform(280, 307, n)
+    x0 = np.where(rng.random(n) < 0.5, x1 - far, x1 - rng.uniform(0, 1, n))
+    x3 = np.where(x0 < x1 - 2, x2 + rng.uniform(0, 1, n), x2 + far)
+    return np.vstack([x0, x1, x2, x3, x1 + rng.random(n) * (x2 - x1)])
+
+
 def test_the_certificate_decides_ordinary_data(monkeypatch):
     # The exact fallback is for near-ties and extreme magnitudes: on random
-    # and adversarial data the double-double certificate decides everything.
-    calls = []
-    real = exact.pchip_roots
-    monkeypatch.setattr(exact, "pchip_roots", lambda *a: calls.append(a[0].size) or real(*a))
+    # and adversarial data, far neighbours included, and on Spline segments
+    # (the Hermite form), the double-double certificate decides everything.
+    calls = _count_fallbacks(monkeypatch)
     rng = np.random.default_rng(3)
     for distribution in ("unordered", "increasing"):
         x, t0 = sample(distribution, 20_000, rng)
         inverse(*x, paper.pchip(*x, t0))
     inverse(*adversarial())
+    inverse(*_far_neighbours(5000, rng))
+    keys = np.cumsum(rng.uniform(0.01, 1.0, 200))
+    for curve in (Spline(keys), Spline(keys, knots=np.cumsum(rng.uniform(0.1, 2.0, 200))),
+                  Spline(keys[::-1]), Spline(keys, log=True)):
+        curve.inverse(rng.uniform(keys[0] - 1, keys[-1] + 1, 5000))
     assert sum(calls) == 0
+
+
+@pytest.mark.parametrize("method", ["fast", "accurate"])
+def test_hermite_conventions(method):
+    def solve(*args):
+        with np.errstate(all="ignore"):
+            t = solver.solve_hermite(NUMPY, *(np.array([v], dtype=float) for v in args), method=method)
+        assert t.dtype == np.float64
+        return float(t[0])
+    assert solve(1.0, 1.0, 0.0, 0.0, 1.0) == 0.5                   # x1 == x2, as in the paper
+    assert solve(1.0, 2.0, 1.0, 1.0, 0.5) == 0.0 and solve(1.0, 2.0, 1.0, 1.0, 3.0) == 1.0
+    assert solve(2.0, 1.0, -1.0, -1.0, 3.0) == 0.0 and solve(2.0, 1.0, -1.0, -1.0, 0.0) == 1.0
+    for nan_at in range(5):
+        args = [1.0, 2.0, 1.0, 1.0, 1.5]
+        args[nan_at] = math.nan
+        assert math.isnan(solve(*args))
+    assert solve(0.0, 2.0, 2.0, 2.0, 0.5) == 0.25                  # linear: t = y / 2
 
 
 def test_the_fallback_settles_what_the_certificate_cannot(monkeypatch):
