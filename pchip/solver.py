@@ -145,6 +145,56 @@ def _halley(be, s, a, b, iterations):
     return t
 
 
+_SPLIT = 134217729.0      # 2^27 + 1, Dekker's splitting constant
+
+
+def _polish(be, t, s, a, b):
+    """One Newton step on a residual evaluated as if in twice the precision.
+
+    The Halley iterate is limited by the double evaluation of p(t) - s and
+    of its coefficients c2 = 3 - 2a - b, c3 = a + b - 2 (each errs by about
+    2^-53 of p, which near t = 1/2, where p' can be as small as 1/2 and
+    ulp(t) = 2^-54, is a few ulps of t).  Here the coefficients' rounding
+    errors are recovered exactly (TwoSum) and the Horner evaluation is
+    compensated (Graillat, Langlois & Louvet 2005: error-free products by
+    Dekker's splitting, error-free sums), so the step leaves only the
+    rounding of s, a and b.  Written out, with no helper calls, because it
+    runs on Python floats one inversion at a time too.
+    """
+    m = -2.0 * a                                   # exact
+    c2 = 3.0 + m
+    z = c2 - 3.0
+    e2 = (3.0 - (c2 - z)) + (m - z)
+    u = c2 - b
+    z = u - c2
+    e2 = e2 + ((c2 - (u - z)) + (-b - z))
+    c2 = u
+    c3 = a + b
+    z = c3 - a
+    e3 = (a - (c3 - z)) + (b - z)
+    u = c3 - 2.0
+    z = u - c3
+    e3 = e3 + ((c3 - (u - z)) + (-2.0 - z))
+    c3 = u
+    q = _SPLIT * t
+    th = q - (q - t)
+    tl = t - th
+    v, err = c3, e3
+    for coefficient, coefficient_error in ((c2, e2), (a, 0.0), (-s, 0.0)):
+        p = v * t                                  # TwoProduct(v, t)
+        q = _SPLIT * v
+        vh = q - (q - v)
+        vl = v - vh
+        pe = ((vh * th - p) + vh * tl + vl * th) + vl * tl
+        v = p + coefficient                        # TwoSum(p, coefficient)
+        z = v - p
+        se = (p - (v - z)) + (coefficient - z)
+        err = err * t + ((pe + se) + coefficient_error)
+    dp = a + t * (2.0 * c2 + 3.0 * c3 * t)
+    step = be.divide(v + err, dp)
+    return be.where(be.abs(step) <= 2.0 ** -30 * t, t - step, t)
+
+
 def _tiny_root(be, s_m, s_e, a, b):
     """The root of a t + c2 t^2 = s for s = s_m 2^s_e below 2^-898 (s_m in (1/2, 2)).
 
@@ -181,8 +231,14 @@ def _solve_ratios(be, x1, x2, y, scaled, alpha, beta, iterations):
     n = where(mirror, k2 - ky, n_lo)
     a = where(mirror, beta, alpha)
     b = where(mirror, alpha, beta)
-    s = n * inv_d1
+    s = be.divide(n, d1)
     t = _halley(be, s, a, b, iterations)
+    # Below t = 1/4 the double evaluation's error is already within an ulp or
+    # two of t (it scales with t); above, where ulp(t) stops shrinking with
+    # the residual's size, polish (the same selection on every backend).
+    wide = t > 0.25
+    if be.some(wide):
+        t = be.where(wide, _polish(be, t, s, a, b), t)
     # Targets below the double range, as mantissa and exponent (an element
     # outside `maybe` has s >= 2^-890, so it is not tiny: skipping is exact).
     maybe = down | (be.abs(s) < 2.0 ** -890)

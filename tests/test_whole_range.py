@@ -308,3 +308,24 @@ def test_spline_inverse_is_correctly_rounded_segment_by_segment():
         assert np.array_equal(u, np.where(np.isnan(t), np.nan, (
             tables.knots[k] + t if curve.uniform else tables.knots[k] + tables.steps[k] * t)))
     assert checked > 500
+
+
+def test_fast_near_the_middle_with_large_neighbour_steps():
+    # t* near 1/2 (ulp 2^-54) where p' is smallest (both tangent ratios near 2):
+    # the double-evaluated Halley iterate alone was up to 12 ulps off here.
+    rng = np.random.default_rng(21)
+    n = 3000
+    x1 = rng.uniform(-1, 1, n)
+    x2 = x1 + rng.uniform(0.01, 5, n)
+    x0, x3 = x1 - 10.0 ** rng.uniform(0, 10, n), x2 + 10.0 ** rng.uniform(0, 10, n)
+    cases = np.vstack([x0, x1, x2, x3, x1 + rng.uniform(0.3, 0.7, n) * (x2 - x1)])
+    cases = np.hstack([cases, np.array([
+        [-30766599.897375472, -0.0017500498767066648, 0.08786659086056246, 5425904505.8624115,
+         0.04299341621158793],
+        [-100083489.04063194, 0.04070238959305572, 4.326280403357616, 568.7964156236769,
+         2.176314673043268]]).T])
+    for backend in BACKENDS:
+        t = (inverse(*cases, method="fast") if backend == "numpy"
+             else np.asarray(pj.inverse(*cases, method="fast")))
+        bad = [c for c, ti in zip(cases.T.tolist(), t.tolist()) if not oracle.within_ulps(*c, ti, 8)]
+        assert not bad, (backend, bad[:3])
