@@ -252,10 +252,14 @@ BACKEND = JaxBackend()
 
 
 def _tangent(d_prev, d_next):
-    """Threshold-free monotone harmonic tangent (the solver's rule)."""
-    same = (d_prev * d_next) > 0
-    safe = jnp.where(same, d_prev + d_next, 1.0)
-    return jnp.where(same, 2.0 * d_prev * d_next / safe, 0.0)
+    """Threshold-free monotone harmonic tangent (the solver's rule), written
+    2 p / (1 + p / q) with |p| <= |q| so that neither it nor its derivative
+    over- or underflows for any normal steps (an infinite q gives 2 p)."""
+    same = (d_prev != 0) & (d_next != 0) & ((d_prev > 0) == (d_next > 0))
+    small = jnp.abs(d_prev) <= jnp.abs(d_next)
+    p = jnp.where(same, jnp.where(small, d_prev, d_next), 0.0)
+    q = jnp.where(same, jnp.where(small, d_next, d_prev), 1.0)
+    return jnp.where(same, 2.0 * p / (1.0 + p / q), 0.0)
 
 
 def pchip_value(x0, x1, x2, x3, t):
@@ -319,18 +323,19 @@ def _jit_outermost(static_argnames):
     return decorate
 
 
+def real_jax_array(name, a):
+    """``a`` as a float64 JAX array; TypeError naming ``name`` unless it is real."""
+    if isinstance(a, (jax.Array, jax.core.Tracer)):
+        if not (jnp.issubdtype(a.dtype, jnp.floating) or jnp.issubdtype(a.dtype, jnp.integer)
+                or a.dtype == jnp.bool_):
+            raise TypeError(f"{name} must be real, got dtype {a.dtype}")
+        return jnp.asarray(a, dtype=jnp.float64)
+    return jnp.asarray(real_array(name, a), dtype=jnp.float64)
+
+
 def _float64_broadcast(names, arrays):
     """Float64 JAX arrays of one shape; TypeError naming an argument that is not real."""
-    checked = []
-    for name, a in zip(names, arrays):
-        if isinstance(a, (jax.Array, jax.core.Tracer)):
-            if not (jnp.issubdtype(a.dtype, jnp.floating) or jnp.issubdtype(a.dtype, jnp.integer)
-                    or a.dtype == jnp.bool_):
-                raise TypeError(f"{name} must be real, got dtype {a.dtype}")
-            checked.append(a)
-        else:
-            checked.append(real_array(name, a))
-    return jnp.broadcast_arrays(*(jnp.asarray(a, dtype=jnp.float64) for a in checked))
+    return jnp.broadcast_arrays(*(real_jax_array(n, a) for n, a in zip(names, arrays)))
 
 
 @_jit_outermost("method")
@@ -349,9 +354,29 @@ def inverse(x0, x1, x2, x3, y, *, method=DEFAULT_METHOD):
     return _inverse_jit(*args, method=method)
 
 
+@functools.partial(jax.custom_jvp, nondiff_argnums=(5,))
+def hermite_inverse_kernel(x1, x2, m1, m2, y, method):
+    """The per-segment inverse, differentiable by the implicit function theorem."""
+    return solve_hermite(BACKEND, x1, x2, m1, m2, y, method=method)
+
+
+@hermite_inverse_kernel.defjvp
+def _hermite_inverse_jvp(method, primals, tangents):
+    x1, x2, m1, m2, y = primals
+    t = hermite_inverse_kernel(x1, x2, m1, m2, y, method)
+    _, dP = jax.jvp(functools.partial(hermite, t=t), (x1, x2, m1, m2), tangents[:4])
+    slope = hermite_derivative(x1, x2, m1, m2, t)
+    inside = (y > jnp.minimum(x1, x2)) & (y < jnp.maximum(x1, x2))
+    return t, jnp.where(inside, (tangents[4] - dP) / jnp.where(inside, slope, 1.0), 0.0)
+
+
+def _hermite_solver(be, x1, x2, m1, m2, y, method):
+    return hermite_inverse_kernel(x1, x2, m1, m2, y, method)
+
+
 @_jit_outermost("method")
 def _inverse_hermite_jit(x1, x2, m1, m2, y, method):
-    return solve_hermite(BACKEND, x1, x2, m1, m2, y, method=method)
+    return hermite_inverse_kernel(x1, x2, m1, m2, y, method)
 
 
 def inverse_hermite(x1, x2, m1, m2, y, *, method=DEFAULT_METHOD):
@@ -398,4 +423,4 @@ def spline_inverse(tables, y, method="accurate", log=False, uniform=True, decrea
     """:meth:`pchip.Spline.inverse` in JAX (``backend="jax"``)."""
     tables = InverseTables(*(jnp.asarray(a) for a in tables))
     return _spline_inverse(BACKEND, tables, jnp.asarray(y, dtype=jnp.float64), method, log, uniform,
-                           decreasing)
+                           decreasing, hermite_solver=_hermite_solver)

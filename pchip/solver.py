@@ -414,11 +414,12 @@ def solve_hermite(be, x1, x2, m1, m2, y, method=DEFAULT_METHOD):
     The tangents must have the sign of x2 - x1 (or be 0) and keep the segment
     monotone (0 <= m / (x2 - x1) <= 3); they are taken as exact doubles.
     ``accurate`` is correctly rounded for every such segment.  ``fast`` is
-    within 8 ulps in the PCHIP range (ratios m / d1 <= 2); beyond it, with
-    one ratio near 3 and the other near 0, the cubic degenerates towards
-    t^3 at one end: the quadratic start is poor there and the quadratic
-    coefficient 3 - 2 m1/d1 - m2/d1 cancels, so its error is bounded only by
-    the rounding of the ratios (about 1e-16 absolute in t).
+    within 8 ulps too: in the PCHIP range (ratios m / d1 <= 2) by its own
+    iteration; segments with a ratio above 2 (non-uniform knots give up to
+    3) are handed to the accurate solver, since there the cubic can
+    degenerate towards t^3 at one end or get a flat inflection (both ratios
+    3), where Halley's start is poor, convergence linear, and the rounded
+    ratios' cancellation in 3 - 2 m1/d1 - m2/d1 costs about 1e-16 absolute.
     """
     check_method(method)
     fixed, value = _conventions(be, x1, x2, y, m1, m2)
@@ -427,7 +428,12 @@ def solve_hermite(be, x1, x2, m1, m2, y, method=DEFAULT_METHOD):
     iterations = HERMITE_ACCURATE_ITERATIONS if method == "accurate" else FAST_ITERATIONS
     t = _fast_hermite(be, x1, x2, m1, m2, y, iterations)
     if method == "fast":
-        return be.where(fixed, value, t)
+        t = be.where(fixed, value, t)
+        half_d1 = be.abs(0.5 * x2 - 0.5 * x1)          # no overflow
+        steep = (be.abs(0.5 * m1) > 2.0 * half_d1) | (be.abs(0.5 * m2) > 2.0 * half_d1)
+        if be.some(steep):
+            t = be.where(steep, solve_hermite(be, x1, x2, m1, m2, y, method="accurate"), t)
+        return t
     n1, n2, n_m1, n_m2, ny = be.normalise(x1, x2, m1, m2, y)
     zero = 0.0 * n1
     t, decided = _certify(be, t, n1, n2, (n_m1, zero), (n_m2, zero), ny)

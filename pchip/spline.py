@@ -71,8 +71,10 @@ class Spline:
             raise ValueError(f"need at least two keys, got {values.size}")
         if not np.all(np.isfinite(values)):
             raise ValueError("values must be finite (found NaN or infinity)")
-        if tangents not in TANGENT_RULES:
+        if not isinstance(tangents, str) or tangents not in TANGENT_RULES:
             raise ValueError(f"tangents must be one of {sorted(TANGENT_RULES)}, got {tangents!r}")
+        if not isinstance(log, (bool, np.bool_)):
+            raise TypeError(f"log must be True or False, got {log!r}")
         if log and np.any(values <= 0):
             raise ValueError("log=True (LPCHIP) needs strictly positive values")
         if knots is None:
@@ -85,6 +87,8 @@ class Spline:
                 raise ValueError("knots must be finite")
             if np.any(np.diff(knots_arr) <= 0):
                 raise ValueError("knots must be strictly increasing")
+            if not np.all(np.isfinite(np.diff(knots_arr))):
+                raise ValueError("knots must be closer than the double range allows (a step overflows)")
         self.values = values
         self.knots = knots_arr
         self.uniform = knots is None
@@ -105,8 +109,9 @@ class Spline:
         self._monotone = bool(self.tangents == "monotone" and (np.all(np.diff(keys) >= 0)
                                                               or np.all(np.diff(keys) <= 0)))
         self._decreasing = bool(keys[-1] < keys[0])
-        self._tables = InverseTables(keys, -keys if self._decreasing else keys,
-                                     self._m_left, self._m_right, self.knots, self._h)
+        search = -keys if self._decreasing else keys
+        search.flags.writeable = False
+        self._tables = InverseTables(keys, search, self._m_left, self._m_right, self.knots, self._h)
 
     def __repr__(self):
         kind = "LPCHIP" if self.log else "PCHIP"
@@ -117,7 +122,7 @@ class Spline:
         return k
 
     def __call__(self, u):
-        u = np.asarray(u, dtype=float)
+        u = real_array("u", u)
         uc = np.clip(u, self.knots[0], self.knots[-1])
         k = self._segment(uc)
         t = (uc - self.knots[k]) / self._h[k] if not self.uniform else uc - self.knots[k]
@@ -153,6 +158,7 @@ class Spline:
             raise ValueError("inverse needs monotone keys and tangents='monotone'")
         if backend == "jax":
             from . import jax as pj
+            y = pj.real_jax_array("y", y)
             return pj.spline_inverse(self._tables, y, method=method, log=self.log,
                                      uniform=self.uniform, decreasing=self._decreasing)
         y = real_array("y", y)
@@ -173,8 +179,9 @@ class Spline:
             return _locate(NUMPY, self._tables, real_array("y", y), method, self.log, self._decreasing)
 
 
-def _locate(be, tables, y, method, log, decreasing):
-    """Segment search plus the per-segment inverse: (k, t), in backend ``be``."""
+def _locate(be, tables, y, method, log, decreasing, hermite_solver=solve_hermite):
+    """Segment search plus the per-segment inverse: (k, t), in backend ``be``
+    (``hermite_solver``: pchip.jax passes its differentiable one)."""
     xp = be.xp
     keys, search, m_left, m_right = tables.keys, tables.search, tables.m_left, tables.m_right
     # LPCHIP: y <= 0 is below every (positive) key: -inf clamps it.
@@ -182,20 +189,28 @@ def _locate(be, tables, y, method, log, decreasing):
     w = xp.where(xp.isnan(y), xp.nan, w)
     target = -w if decreasing else w
     k = xp.clip(xp.searchsorted(search, target, side="left") - 1, 0, keys.shape[0] - 2)
-    t = solve_hermite(be, keys[k], keys[k + 1], m_left[k], m_right[k], w, method=method)
+    t = hermite_solver(be, keys[k], keys[k + 1], m_left[k], m_right[k], w, method=method)
     # Keep the first u of a plateau that spans the target.
     t = xp.where(keys[k] == keys[k + 1], 0.0, t)
-    return k, t
+    # The clamping rule, also where an end segment is a plateau: beyond the
+    # range, the end knots (k and t chosen so that u is that knot exactly).
+    below, above = target < search[0], target > search[-1]
+    k = xp.where(below, 0, xp.where(above, keys.shape[0] - 2, k))
+    t = xp.where(below, 0.0, xp.where(above, 1.0, t))
+    return k, xp.where(xp.isnan(w), xp.nan, t)
 
 
 def _to_u(be, tables, k, t, uniform):
+    """u = u_k + h_k t, exactly u_k or u_(k+1) at t = 0 or 1, NaN kept."""
+    xp = be.xp
     u = tables.knots[k] + t if uniform else tables.knots[k] + tables.steps[k] * t
-    return be.xp.where(be.xp.isnan(t), be.xp.nan, u)
+    u = xp.where(t == 0, tables.knots[k], xp.where(t == 1, tables.knots[k + 1], u))
+    return xp.where(xp.isnan(t), xp.nan, u)
 
 
-def _inverse(be, tables, y, method, log, uniform, decreasing):
+def _inverse(be, tables, y, method, log, uniform, decreasing, hermite_solver=solve_hermite):
     """Segment search plus the per-segment inverse, in backend ``be`` (u values)."""
-    k, t = _locate(be, tables, y, method, log, decreasing)
+    k, t = _locate(be, tables, y, method, log, decreasing, hermite_solver)
     return _to_u(be, tables, k, t, uniform)
 
 

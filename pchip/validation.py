@@ -30,6 +30,11 @@ def real_float(value):
 
 def real_array(name, value):
     """``value`` as a float64 array; TypeError naming ``name`` unless it is real."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        try:
+            float(value)
+        except OverflowError:
+            raise ValueError(f"{name}: an integer of {value.bit_length()} bits is beyond the double range") from None
     if value is None or isinstance(value, (str, bytes)):
         raise TypeError(f"{name} must be a real number or an array of them, got {type(value).__name__}")
     try:

@@ -135,7 +135,7 @@ def test_method_is_keyword_only_with_one_default():
 
 
 @pytest.mark.parametrize("bad", [None, "1.5", b"1.5", 1.5 + 0j, np.complex128(1.5), [1.5, None],
-                                 np.array(["a"]), object(), 10 ** 400])
+                                 np.array(["a"]), object()])
 @pytest.mark.parametrize("position", range(5))
 def test_non_real_arguments_are_refused_by_name(bad, position):
     args = [0.0, 1.0, 2.0, 3.0, 1.5]
@@ -143,6 +143,11 @@ def test_non_real_arguments_are_refused_by_name(bad, position):
     name = ("x0", "x1", "x2", "x3", "y")[position]
     with pytest.raises(TypeError, match=name):
         inverse(*args)
+
+
+def test_an_integer_beyond_the_double_range_is_refused_by_name():
+    with pytest.raises(ValueError, match="x2.*beyond the double range"):
+        inverse(0.0, 1.0, 10 ** 400, 3.0, 1.5)
 
 
 def test_real_scalars_of_every_kind_are_accepted():

@@ -169,3 +169,34 @@ def test_inverse_arguments():
             s.inverse(bad)
     with pytest.raises(ValueError, match="method"):
         s.inverse(0.5, method="exact")
+
+
+@pytest.mark.parametrize("values, y, expected", [
+    ([0.0, 1.0, 2.0, 2.0], 3.0, 3.0), ([0.0, 1.0, 2.0, 2.0], 2.0, 2.0), ([2.0, 1.0, 1.0], 0.0, 2.0),
+    ([3.0, 3.0, 3.0], 4.0, 2.0), ([3.0, 3.0, 3.0], 2.0, 0.0), ([0.0, 0.0, 1.0], -1.0, 0.0)])
+def test_end_plateaus_follow_the_clamping_rule(values, y, expected):
+    for backend in ("numpy", "jax"):
+        s = Spline(values)
+        assert float(s.inverse(y, backend=backend)) == expected
+        assert math.isnan(float(s.inverse(math.nan, backend=backend)))
+
+
+def test_end_knots_and_keys_give_their_knots_exactly():
+    assert Spline([0.0, 1.0], knots=[-1e20, 0.3]).inverse(1.0) == 0.3
+    assert Spline([0.0, 1.0], knots=[-1e20, 0.3]).inverse(5.0) == 0.3
+    assert Spline([0.0, 1.0, 2.0], knots=[-1.0, 0.1, 1e17]).inverse(1.0) == 0.1
+
+
+def test_jax_backend_and_evaluation_check_their_arguments():
+    s = Spline([0.0, 1.0, 2.0])
+    for bad in (None, "1", 1 + 1j):
+        with pytest.raises(TypeError, match="y"):
+            s.inverse(bad, backend="jax")
+        with pytest.raises(TypeError, match="u"):
+            s(bad)
+    with pytest.raises(ValueError):
+        s.inverse_tables.search[0] = 1.0
+    with pytest.raises(TypeError, match="log"):
+        Spline([1.0, 2.0], log="no")
+    with pytest.raises(ValueError, match="tangents"):
+        Spline([1.0, 2.0], tangents=["monotone"])

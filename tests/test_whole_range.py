@@ -11,7 +11,6 @@ the span, subnormals (``pchip.sampling.whole_range`` and
 """
 import math
 import os
-from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -118,14 +117,7 @@ def test_hermite_segments_with_tangents_up_to_3(case, method):
     if method == "accurate":
         assert oracle.is_correctly_rounded_hermite(*case, t)
         return
-    assert 0.0 <= t <= 1.0
-    # fast's 8-ulp bound holds in the PCHIP range (tangent ratios <= 2); near
-    # a ratio of 3 beside a flat end the rounded ratios' cancellation in
-    # 3 - 2 alpha - beta dominates (see pchip.solver.solve_hermite).
-    x1, x2, m1, m2, _ = case
-    d1 = Fraction(x2) - Fraction(x1)
-    if d1 and Fraction(m1) / d1 <= 2 and Fraction(m2) / d1 <= 2:
-        assert oracle.within_ulps_hermite(*case, t, 8)
+    assert 0.0 <= t <= 1.0 and oracle.within_ulps_hermite(*case, t, 8)
 
 
 def _exact_scaling(values, k):
@@ -329,3 +321,17 @@ def test_fast_near_the_middle_with_large_neighbour_steps():
              else np.asarray(pj.inverse(*cases, method="fast")))
         bad = [c for c, ti in zip(cases.T.tolist(), t.tolist()) if not oracle.within_ulps(*c, ti, 8)]
         assert not bad, (backend, bad[:3])
+
+
+def test_spline_fast_with_steep_knot_tangents():
+    # Fritsch-Butland tangents reach 3 times the secant: the cases a new user
+    # found (t off by 3e-3 and 2e-7) must now be within 8 ulps.
+    for knots, y in (([0.0, 0.999, 1.0], 0.008990654532726636), ([0.0, 0.99, 1.0], 0.08765796289814491),
+                     ([0.0, 1 - 1e-8, 1.0], 1e-6)):
+        curve = Spline([0.0, 1.0, 2.0], knots=knots)
+        k, t = curve.locate(y, method="fast")
+        tables = curve.inverse_tables
+        args = (tables.keys[k], tables.keys[k + 1], tables.m_left[k], tables.m_right[k], y)
+        assert oracle.within_ulps_hermite(*(float(np.ravel(v)[0]) for v in args), float(t), 8)
+    curve = Spline([0.0, 1.0, 2.0, 3.0], knots=[0.0, 1e-8, 1.0, 1.0 + 1e-8])
+    assert curve.inverse(1.5000000001, method="fast") == curve.inverse(1.5000000001)
