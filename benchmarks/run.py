@@ -27,6 +27,7 @@ This is a benchmark, not a test: nothing here runs in `make test`.
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import platform
 import subprocess
@@ -168,8 +169,16 @@ def main(argv=None):
 
     def per_call(method):
         def run():
-            for a in scalar_args:
-                inverse(*a, method=method)
+            # As timeit does: the garbage collector off while timing (this
+            # process holds millions of objects from the rows above, and a
+            # full collection triggered by the calls' small tuples is not
+            # what a caller in a render loop pays).
+            gc.disable()
+            try:
+                for a in scalar_args:
+                    inverse(*a, method=method)
+            finally:
+                gc.enable()
         return run
 
     interleaved({"pchip.inverse, one call on Python floats, fast": per_call("fast"),

@@ -217,12 +217,14 @@ def _tiny_root(be, s_m, s_e, a, b):
     return be.where(linear, t_linear, be.ldexp(u, -k))
 
 
-def _solve_ratios(be, x1, x2, y, scaled, alpha, beta, iterations):
+def _solve_ratios(be, x1, x2, y, scaled, alpha, beta, iterations, polish=True):
     """t from the segment's ratios, mirrored to solve near t = 0.
 
     ``scaled = (k1, k2, ky, d1, inv_d1, down)``: the rescaled end values and
     target, d1 = k2 - k1, its reciprocal, and the mask of data scaled down
     (where a tiny y - x1 is taken from the unscaled values instead).
+    ``polish=False`` skips :func:`_polish` (the accurate method's certificate
+    takes its own Newton step).
     """
     where = be.where
     k1, k2, ky, d1, inv_d1, down = scaled
@@ -237,7 +239,7 @@ def _solve_ratios(be, x1, x2, y, scaled, alpha, beta, iterations):
     # two of t (it scales with t); above, where ulp(t) stops shrinking with
     # the residual's size, polish (the same selection on every backend).
     wide = t > 0.25
-    if be.some(wide):
+    if polish and be.some(wide):
         t = be.where(wide, _polish(be, t, s, a, b), t)
     # Targets below the double range, as mantissa and exponent (an element
     # outside `maybe` has s >= 2^-890, so it is not tiny: skipping is exact).
@@ -252,20 +254,20 @@ def _solve_ratios(be, x1, x2, y, scaled, alpha, beta, iterations):
     return be.clip(where(mirror, 1.0 - t, t), 0.0, 1.0)
 
 
-def _fast_pchip(be, x0, x1, x2, x3, y, iterations):
+def _fast_pchip(be, x0, x1, x2, x3, y, iterations, polish=True):
     (k1, k2, k0, k3, ky), down = be.rescale(x1, x2, x0, x3, y)
     d1 = k2 - k1
     inv_d1 = be.reciprocal(d1)
     alpha, beta = _tangent_ratios(be, (k1 - k0) * inv_d1, (k3 - k2) * inv_d1)
-    return _solve_ratios(be, x1, x2, y, (k1, k2, ky, d1, inv_d1, down), alpha, beta, iterations)
+    return _solve_ratios(be, x1, x2, y, (k1, k2, ky, d1, inv_d1, down), alpha, beta, iterations, polish)
 
 
-def _fast_hermite(be, x1, x2, m1, m2, y, iterations):
+def _fast_hermite(be, x1, x2, m1, m2, y, iterations, polish=True):
     (k1, k2, km1, km2, ky), down = be.rescale(x1, x2, m1, m2, y)
     d1 = k2 - k1
     inv_d1 = be.reciprocal(d1)
     return _solve_ratios(be, x1, x2, y, (k1, k2, ky, d1, inv_d1, down),
-                         km1 * inv_d1, km2 * inv_d1, iterations)
+                         km1 * inv_d1, km2 * inv_d1, iterations, polish)
 
 
 def _conventions(be, x1, x2, y, *others):
@@ -316,12 +318,32 @@ def _residual_dd(t, A, B, C, D):
     """D + t (C + t (B + t A)) in double-double (Horner), as a (hi, lo) pair.
 
     The additions are sloppy ones: their error, about 2^-104 of the terms'
-    size, is what the certificate can afford (see :func:`_certify`).
+    size, is what the certificate can afford (see :func:`_certify`).  The
+    double-double operations (:func:`pchip.doubledouble.dd_mul_d`, then
+    :func:`~pchip.doubledouble.dd_add_sloppy`) are written out, the same
+    operations in the same order: on Python floats the calls would cost
+    more than the arithmetic.
     """
-    ts = ddm.split(t)
-    acc = ddm.dd_add_sloppy(ddm.dd_mul_d(A, t, ts), B)
-    acc = ddm.dd_add_sloppy(ddm.dd_mul_d(acc, t, ts), C)
-    return ddm.dd_add_sloppy(ddm.dd_mul_d(acc, t, ts), D)
+    q = _SPLIT * t
+    th = q - (q - t)
+    tl = t - th
+    hi, lo = A
+    for c_hi, c_lo in (B, C, D):
+        p = hi * t                                 # dd_mul_d((hi, lo), t)
+        q = _SPLIT * hi
+        ah = q - (q - hi)
+        al = hi - ah
+        e = ((ah * th - p) + ah * tl + al * th) + al * tl
+        e = e + lo * t
+        hi = p + e
+        lo = e - (hi - p)
+        s = hi + c_hi                              # dd_add_sloppy((hi, lo), (c_hi, c_lo))
+        bb = s - hi
+        e = (hi - (s - bb)) + (c_hi - bb)
+        e = e + (lo + c_lo)
+        hi = s + e
+        lo = e - (hi - s)
+    return hi, lo
 
 
 def _certify(be, t0, x1, x2, m1, m2, y):
@@ -401,7 +423,7 @@ def solve(be, x0, x1, x2, x3, y, method=DEFAULT_METHOD):
         return value
     if method == "fast":
         return be.where(fixed, value, _fast_pchip(be, x0, x1, x2, x3, y, FAST_ITERATIONS))
-    t = _fast_pchip(be, x0, x1, x2, x3, y, ACCURATE_ITERATIONS)
+    t = _fast_pchip(be, x0, x1, x2, x3, y, ACCURATE_ITERATIONS, polish=False)
     n1, n2, n0, n3, ny = be.normalise(x1, x2, x0, x3, y)
     m1, m2 = _dd_pchip_tangents(be, n0, n1, n2, n3)
     t, decided = _certify(be, t, n1, n2, m1, m2, ny)
@@ -426,7 +448,7 @@ def solve_hermite(be, x1, x2, m1, m2, y, method=DEFAULT_METHOD):
     if be.every(fixed):
         return value
     iterations = HERMITE_ACCURATE_ITERATIONS if method == "accurate" else FAST_ITERATIONS
-    t = _fast_hermite(be, x1, x2, m1, m2, y, iterations)
+    t = _fast_hermite(be, x1, x2, m1, m2, y, iterations, polish=method == "fast")
     if method == "fast":
         t = be.where(fixed, value, t)
         half_d1 = be.abs(0.5 * x2 - 0.5 * x1)          # no overflow
