@@ -286,7 +286,7 @@ def _conventions(be, x1, x2, y, *others):
 
 # --- the accurate method: a certificate of correct rounding ------------------
 
-def _tangent_dd(be, seg, other, seg_split=None):
+def _tangent_dd(be, seg, other, seg_split):
     """The monotone harmonic tangent 2 seg other / (seg + other) in double-double.
 
     ``seg`` (the segment's step, > 0, at most 2 after normalisation) and
@@ -296,21 +296,44 @@ def _tangent_dd(be, seg, other, seg_split=None):
     Dekker's splitting cannot overflow).  The double approximation m is
     corrected by (2 seg other - m S) / S with S = seg + other, the numerator
     formed with error-free products so that its cancellation is exact: about
-    2^-100 relative accuracy.  ``seg_split = split(seg[0])`` may be passed.
+    2^-100 relative accuracy.  ``seg_split = split(seg[0])`` is shared by
+    both tangents.
     """
     where = be.where
-    cap = 2.0 ** 110 * seg[0]
+    # The double-double steps (dd_add_sloppy, two_prod, quick_two_sum of
+    # pchip.doubledouble) are written out, the same operations in the same
+    # order: on Python floats the calls would cost more than the arithmetic.
+    g0, g1 = seg
+    cap = 2.0 ** 110 * g0
     far = other[0] > cap
-    other = (where(far, cap, other[0]), where(far, 0.0, other[1]))
-    S = ddm.dd_add_sloppy(other, seg)     # both > 0 where the tangent is not 0
-    inv_S = be.reciprocal_fused(S[0])
-    m = 2.0 * seg[0] * (other[0] * inv_S)
-    p, e = ddm.two_prod(other[0], seg[0], seg_split)
-    q, f = ddm.two_prod(m, S[0])
-    cross = other[0] * seg[1] + other[1] * seg[0]
-    numerator = (2.0 * p - q) + ((2.0 * e + 2.0 * cross) - f - m * S[1])
-    hi, lo = ddm.quick_two_sum(m, numerator * inv_S)
-    positive = other[0] > 0
+    o0, o1 = where(far, cap, other[0]), where(far, 0.0, other[1])
+    s = o0 + g0                           # S = o + g (sloppy); both > 0 where m != 0
+    bb = s - o0
+    e = ((o0 - (s - bb)) + (g0 - bb)) + (o1 + g1)
+    S0 = s + e
+    S1 = e - (S0 - s)
+    inv_S = be.reciprocal_fused(S0)
+    m = 2.0 * g0 * (o0 * inv_S)
+    gh, gl = seg_split
+    p = o0 * g0                           # two_prod(o0, g0)
+    c = _SPLIT * o0
+    oh = c - (c - o0)
+    ol = o0 - oh
+    e = ((oh * gh - p) + oh * gl + ol * gh) + ol * gl
+    q = m * S0                            # two_prod(m, S0)
+    c = _SPLIT * m
+    mh = c - (c - m)
+    ml = m - mh
+    c = _SPLIT * S0
+    sh = c - (c - S0)
+    sl = S0 - sh
+    f = ((mh * sh - q) + mh * sl + ml * sh) + ml * sl
+    cross = o0 * g1 + o1 * g0
+    numerator = (2.0 * p - q) + ((2.0 * e + 2.0 * cross) - f - m * S1)
+    correction = numerator * inv_S
+    hi = m + correction                   # quick_two_sum(m, correction)
+    lo = correction - (hi - m)
+    positive = o0 > 0
     return where(positive, hi, 0.0), where(positive, lo, 0.0)
 
 
