@@ -406,15 +406,17 @@ def _certify(be, t0, x1, x2, m1, m2, y):
     dp = C[0] + t0 * (2.0 * b + 3.0 * a * t0)
     half_dpp = b + 3.0 * a * t0
 
-    def residual_at(h):
-        s, e = ddm.two_sum(r_hi, h * (dp + h * (half_dpp + h * a)))
-        return s + (e + r_lo)
-
     t1 = be.clip(t0 - be.divide(r_hi + r_lo, dp), 0.0, 1.0)
     t1 = where(be.isfinite(t1), t1, t0)
     step = t1 - t0
-    r_up = residual_at(step + 0.5 * (nextafter(t1, 2.0) - t1))
-    r_down = residual_at(step + 0.5 * (nextafter(t1, -1.0) - t1))
+    residuals = []
+    for h in (step + 0.5 * (nextafter(t1, 2.0) - t1), step + 0.5 * (nextafter(t1, -1.0) - t1)):
+        correction = h * (dp + h * (half_dpp + h * a))
+        s = r_hi + correction                  # TwoSum(r_hi, correction), written out
+        bb = s - r_hi
+        e = (r_hi - (s - bb)) + (correction - bb)
+        residuals.append(s + (e + r_lo))
+    r_up, r_down = residuals
     abs_m1, abs_m2, d = absolute(m1[0]), absolute(m2[0]), d1[0]
     M = absolute(D[0]) + t1 * (abs_m1 + t1 * ((3.0 * d + 2.0 * abs_m1 + abs_m2)
                                               + t1 * (2.0 * d + abs_m1 + abs_m2)))
