@@ -335,3 +335,20 @@ def test_spline_fast_with_steep_knot_tangents():
         assert oracle.within_ulps_hermite(*(float(np.ravel(v)[0]) for v in args), float(t), 8)
     curve = Spline([0.0, 1.0, 2.0, 3.0], knots=[0.0, 1e-8, 1.0, 1.0 + 1e-8])
     assert curve.inverse(1.5000000001, method="fast") == curve.inverse(1.5000000001)
+
+
+def test_hermite_fast_near_the_middle():
+    # The same family as above in the Hermite form (Spline's), with both
+    # tangent ratios just below 2: fast's polish is what keeps it within 8 ulps.
+    rng = np.random.default_rng(22)
+    n = 3000
+    x1 = rng.uniform(-1, 1, n)
+    x2 = x1 + rng.uniform(0.01, 5, n)
+    d1 = x2 - x1
+    m1, m2 = d1 * (2.0 - 10.0 ** rng.uniform(-12, -1, n)), d1 * (2.0 - 10.0 ** rng.uniform(-12, -1, n))
+    y = x1 + rng.uniform(0.3, 0.7, n) * d1
+    with np.errstate(all="ignore"):
+        t = solver.solve_hermite(NUMPY, x1, x2, m1, m2, y, method="fast")
+    bad = [c for c, ti in zip(np.vstack([x1, x2, m1, m2, y]).T.tolist(), t.tolist())
+           if not oracle.within_ulps_hermite(*c, ti, 8)]
+    assert not bad, bad[:3]
