@@ -28,10 +28,15 @@ test: $(STAMP)
 benchmark: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 
-# Mutation testing of the solver (slow; the counts are in the closing note of issue 10).
+# Mutation testing of the solver's certificate, rescaling and Hermite code
+# (slow, about half an hour on 2 cores; the counts are in issue 10's closing note).
+MUTATED := "pchip.solver.x__certify*" "pchip.solver.x__tangent_dd*" "pchip.solver.x__residual_dd*" \
+	"pchip.solver.x__dd_pchip_tangents*" "pchip.solver.x__encode*" "pchip.solver.x_solve_hermite*" \
+	"pchip.backend.xǁ_IEEEScalingǁ*" "pchip.backend.xǁScalarBackendǁrescale*" \
+	"pchip.backend.xǁScalarBackendǁnormalise*"
 mutation: $(STAMP)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check "mutmut==3.8.1"
-	PCHIP_TEST_BUDGET=0.05 $(BIN)/mutmut run
+	PCHIP_TEST_BUDGET=0.05 $(BIN)/mutmut run --max-children 2 $(MUTATED)
 	$(BIN)/mutmut results
 
 clean:
