@@ -435,7 +435,8 @@ def _encode(be, t, decided, fixed, value):
 
 
 def _dd_pchip_tangents(be, n0, n1, n2, n3):
-    d0, d1, d2 = (ddm.two_sum(b, -a) for a, b in ((n0, n1), (n1, n2), (n2, n3)))
+    two_sum = ddm.two_sum
+    d0, d1, d2 = two_sum(n1, -n0), two_sum(n2, -n1), two_sum(n3, -n2)
     d1_split = ddm.split(d1[0])
     return _tangent_dd(be, d1, d0, d1_split), _tangent_dd(be, d1, d2, d1_split)
 
