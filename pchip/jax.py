@@ -283,11 +283,15 @@ def _inverse_jvp(method, primals, tangents):
     _, dP = jax.jvp(value, (x0, x1, x2, x3), (dx0, dx1, dx2, dx3))
     m1 = _tangent(x1 - x0, x2 - x1)
     m2 = _tangent(x2 - x1, x3 - x2)
+    return t, _implicit_dt(x1, x2, m1, m2, y, t, dy, dP)
+
+
+def _implicit_dt(x1, x2, m1, m2, y, t, dy, dP):
+    """dt = (dy - dP) / P'(t) from P(t) = y (implicit function theorem); 0 where
+    y is clamped (outside the segment) or x1 == x2."""
     slope = hermite_derivative(x1, x2, m1, m2, t)
-    lo, hi = jnp.minimum(x1, x2), jnp.maximum(x1, x2)
-    inside = (y > lo) & (y < hi)
-    dt = jnp.where(inside, (dy - dP) / jnp.where(inside, slope, 1.0), 0.0)
-    return t, dt
+    inside = (y > jnp.minimum(x1, x2)) & (y < jnp.maximum(x1, x2))
+    return jnp.where(inside, (dy - dP) / jnp.where(inside, slope, 1.0), 0.0)
 
 
 #: XLA:CPU vectorises 4 doubles wide by default; the solver is one long fused
@@ -365,9 +369,7 @@ def _hermite_inverse_jvp(method, primals, tangents):
     x1, x2, m1, m2, y = primals
     t = hermite_inverse_kernel(x1, x2, m1, m2, y, method)
     _, dP = jax.jvp(functools.partial(hermite, t=t), (x1, x2, m1, m2), tangents[:4])
-    slope = hermite_derivative(x1, x2, m1, m2, t)
-    inside = (y > jnp.minimum(x1, x2)) & (y < jnp.maximum(x1, x2))
-    return t, jnp.where(inside, (tangents[4] - dP) / jnp.where(inside, slope, 1.0), 0.0)
+    return t, _implicit_dt(x1, x2, m1, m2, y, t, tangents[4], dP)
 
 
 def _hermite_solver(be, x1, x2, m1, m2, y, method):
