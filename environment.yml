@@ -7,10 +7,11 @@ dependencies:
   - python>=3.11
   - pip
   - numpy>=2.0,<3
+  - mpmath>=1.3,<2
+  # study extra (includes the jax and symbolic extras)
+  - jax>=0.10,<0.11
   - sympy>=1.12,<2
   - matplotlib==3.11.2
-  - mpmath>=1.3,<2
-  - jax>=0.10,<0.11
   - tqdm>=4.60
   # test extra
   - pytest>=8
@@ -20,4 +21,4 @@ dependencies:
   - nbformat>=5.9
   - ipykernel>=6.29
   - pip:
-      - -e .
+      - -e ".[study,test]"

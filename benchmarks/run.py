@@ -9,7 +9,7 @@ Measured in one run on the same inputs (float64, 2e6 random segments of the
   one called directly (compiled with pchip.jax.COMPILER_OPTIONS) and inside
   a user's jit (XLA's default options);
 * the paper's Newton and analytic methods as the paper ran them: its C++
-  listing compiled at -O2, one scalar call at a time (pchip.timing);
+  listing compiled at -O2, one scalar call at a time (pchip.study.timing);
 * the paper's methods vectorised with NumPy (pchip.paper);
 * the memory bound: NumPy copying the 48 bytes one inversion reads and writes;
 * Spline.inverse on 1e6 queries against a 1000-key spline, and SciPy's
@@ -53,8 +53,8 @@ import os, sys
 os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
 import numpy as np, jax, jax.numpy as jnp
 from pchip import jax as pj, paper
-from pchip.sampling import sample
-from pchip.timing import median_seconds
+from pchip.study.sampling import sample
+from pchip.study.timing import median_seconds
 n, repeats = int(sys.argv[1]), int(sys.argv[2])
 x, t0 = sample("unordered", n, np.random.default_rng(1))
 args = [jnp.asarray(a) for a in (*x, paper.pchip(*x, t0))]
@@ -82,10 +82,11 @@ def main(argv=None):
     import jax.numpy as jnp
     from scipy.interpolate import PchipInterpolator
 
-    from pchip import Spline, inverse, paper, timing
+    from pchip import Spline, inverse, paper
+    from pchip.study import timing
     from pchip import jax as pj
-    from pchip.sampling import sample
-    from pchip.timing import median_seconds as median_time
+    from pchip.study.sampling import sample
+    from pchip.study.timing import median_seconds as median_time
 
     n = 200_000 if args.quick else 2_000_000
     repeats = 3 if args.quick else 9
@@ -218,7 +219,7 @@ def main(argv=None):
     table = "\n".join(lines)
     print(table)
     if args.readme:
-        from pchip.report import replace_block
+        from pchip.study.report import replace_block
         readme = Path(__file__).resolve().parents[1] / "README.md"
         readme.write_text(replace_block(readme.read_text(), "benchmark", "```\n" + table + "\n```"))
 

@@ -25,14 +25,19 @@ import csv
 import io
 import json
 import math
-import os
-import tempfile
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 from .spline import Spline
+
+__all__ = ["MAX_FRAMES", "HEADER", "EXAMPLES", "Keyframes", "parse_keyframes", "load_keyframes", "example_keyframes",
+           "CameraPath", "frames_csv", "zoom_speeds"]
+
+#: The most frames one call samples (a CSV of 10^7 rows is about 2 GB).
+MAX_FRAMES = 10_000_000
 
 HEADER = ("frame", "time", "u", "position_x", "position_y", "position_z",
           "target_x", "target_y", "target_z", "roll", "scale")
@@ -104,17 +109,35 @@ def parse_keyframes(data):
     return Keyframes(times, np.array(positions), np.array(targets), np.array(rolls), np.array(scales))
 
 
+def _decode(text, name):
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{name} is not valid JSON: {exc.msg} (line {exc.lineno})") from None
+    return parse_keyframes(data)
+
+
 def load_keyframes(path):
     """Read and validate KEYS.json; raises ValueError with a one-line reason."""
     try:
         text = Path(path).read_text()
     except OSError as exc:
         raise ValueError(f"cannot read {path}: {exc.strerror or exc}") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{path} is not valid JSON: {exc.msg} (line {exc.lineno})") from None
-    return parse_keyframes(data)
+    except UnicodeDecodeError:
+        raise ValueError(f"{path} is not a text file") from None
+    return _decode(text, path)
+
+
+#: The example key files shipped with the package (``pchip/examples/NAME.json``).
+EXAMPLES = ("flythrough", "zoom_1e-16_to_1e26")
+
+
+def example_keyframes(name):
+    """The keyframes of a shipped example (one of :data:`EXAMPLES`), read as package data."""
+    if name not in EXAMPLES:
+        raise ValueError(f"no example {name!r}; the examples are {', '.join(EXAMPLES)}")
+    text = (resources.files(__package__) / "examples" / f"{name}.json").read_text()
+    return _decode(text, f"{name}.json")
 
 
 class CameraPath:
@@ -134,7 +157,10 @@ class CameraPath:
         if not (math.isfinite(fps) and fps > 0):
             raise ValueError(f"fps must be a positive number, got {fps!r}")
         t0, t1 = self.keys.times[0], self.keys.times[-1]
-        count = int(math.floor((t1 - t0) * fps * (1 + 1e-12))) + 1
+        span = (t1 - t0) * fps * (1 + 1e-12)
+        if not span < MAX_FRAMES:       # also an infinite span
+            raise ValueError(f"{fps!r} fps over {t1 - t0!r} s is more than {MAX_FRAMES} frames")
+        count = int(math.floor(span)) + 1
         k = np.arange(count)
         return k, np.minimum(t0 + k / fps, t1)
 
@@ -169,14 +195,6 @@ def frames_csv(path: CameraPath, fps):
     return buf.getvalue()
 
 
-def _write_atomic(path, text):
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", suffix=".tmp")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
-
-
 def zoom_speeds(keys: Keyframes, T, u):
     """Experienced zoom speed d log10(scale) / dT for regular, PCHIP and LPCHIP zooms."""
     out = {}
@@ -187,131 +205,3 @@ def zoom_speeds(keys: Keyframes, T, u):
             logs = np.where(s > 0, np.log10(np.where(s > 0, s, 1.0)), np.nan)
         out[name] = np.gradient(logs, T)
     return out
-
-
-def plot(path: CameraPath, fps, out_file=None):
-    """Path in 3D with the keys, the time warp u(T), and the zoom speeds."""
-    import matplotlib.pyplot as plt
-    from .figures import COLOURS, STYLE, save
-
-    k, T, ch = path.frames(fps)
-    keys = path.keys
-    speeds = zoom_speeds(keys, T, ch["u"])
-    with plt.style.context(STYLE):
-        fig = plt.figure(figsize=(7.0, 2.6), layout="constrained")
-        ax = fig.add_subplot(1, 3, 1, projection="3d")
-        p = ch["position"]
-        ax.plot(p[:, 0], p[:, 1], p[:, 2], color=COLOURS[0], label="camera")
-        ax.plot(*ch["target"].T, color=COLOURS[1], linestyle="--", marker="x", markevery=[0, -1],
-                label="target")
-        ax.scatter(*keys.positions.T, color="black", s=10, label="keys")
-        ax.set_title("path and keys")
-        ax.legend(loc="upper left", fontsize=6)
-        ax2 = fig.add_subplot(1, 3, 2)
-        ax2.plot(T, ch["u"], color=COLOURS[0])
-        ax2.plot(keys.times, np.arange(keys.times.size), "o", color="black", markerfacecolor="white")
-        ax2.set_xlabel("time T (s)")
-        ax2.set_ylabel("key parameter u")
-        ax2.set_title("time warp u(T)")
-        ax3 = fig.add_subplot(1, 3, 3)
-        if np.ptp(keys.scales) == 0:
-            ax3.text(0.5, 0.5, "constant scale:\nno zoom channel", ha="center", va="center",
-                     transform=ax3.transAxes)
-            ax3.set_xticks([])
-            ax3.set_yticks([])
-        else:
-            for name, style in (("regular", ":"), ("PCHIP", "--"), ("LPCHIP", "-")):
-                label = name + (" (gaps: scale <= 0)" if np.isnan(speeds[name]).any() else "")
-                ax3.plot(T, speeds[name], style, label=label, linewidth=1.5)
-            ax3.legend(fontsize=6)
-            ax3.set_xlabel("time T (s)")
-            ax3.set_ylabel(r"$d\,\log_{10}(\mathrm{scale})/dT$")
-        ax3.set_title("experienced zoom speed")
-    if out_file is not None:
-        out_file = Path(out_file)
-        save(fig, out_file.with_suffix(""))
-    return fig
-
-
-#: Landmark sizes (metres) drawn as labelled rings in the zoom animation.
-LANDMARKS = {1e-15: "proton", 1e-10: "atom", 1e-5: "cell", 1.0: "person", 1.3e7: "Earth",
-             3e11: "Earth orbit", 9.5e15: "light year", 1e21: "Milky Way", 8.8e26: "universe"}
-
-
-def animate(path: CameraPath, fps, out_file, width_px=320, height_px=240):
-    """A GIF of the zoom: rings a decade apart at the current scale, and a
-    log10 ruler of landmark sizes with the current view marked on it."""
-    import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation, PillowWriter
-
-    k, T, ch = path.frames(fps)
-    scales = ch["scale"]
-    lo, hi = np.floor(np.log10(scales.min())) - 1, np.ceil(np.log10(scales.max())) + 1
-    decades = 10.0 ** np.arange(lo, hi + 1)
-    dpi = 80
-    fig = plt.figure(figsize=(width_px / dpi, height_px / dpi), dpi=dpi, facecolor="black")
-    ax = fig.add_axes([0.2, 0.25, 0.6, 0.75])
-    ax.set_xlim(-1, 1)
-    ax.set_ylim(-1, 1)
-    ax.set_aspect("equal")
-    ax.axis("off")
-    theta = np.linspace(0, 2 * np.pi, 97)
-    rings = [ax.plot([], [], color="#aaaaaa", linewidth=0.7)[0] for _ in decades]
-    ruler = fig.add_axes([0.05, 0.12, 0.9, 0.06], facecolor="black")
-    ruler.set_xlim(lo, hi)
-    ruler.set_ylim(0, 1)
-    ruler.set_yticks([])
-    for side in ("top", "right", "left"):
-        ruler.spines[side].set_visible(False)
-    ruler.spines["bottom"].set_color("white")
-    ruler.tick_params(colors="white", labelsize=6)
-    ruler.set_xticks(np.arange(lo + 1, hi, 5))
-    ruler.set_xticklabels([f"1e{int(v)}" for v in np.arange(lo + 1, hi, 5)])
-    for size, name in LANDMARKS.items():
-        ruler.plot([np.log10(size)] * 2, [0, 0.6], color="#888888", linewidth=0.8)
-        ruler.text(np.log10(size), 0.9, name, color="#cccccc", fontsize=5, rotation=30, ha="left",
-                   family="DejaVu Sans")
-    (marker,) = ruler.plot([], [], "v", color="#e74c3c", markersize=6)
-    label = fig.text(0.5, 0.015, "", color="white", ha="center", fontsize=7, family="DejaVu Sans")
-
-    def draw(i):
-        s = scales[i]
-        for line, size in zip(rings, decades):
-            r = size / s * 0.5          # the view spans 2 * scale across
-            visible = 0.02 < r < 1.4
-            line.set_data(r * np.cos(theta) if visible else [], r * np.sin(theta) if visible else [])
-        marker.set_data([np.log10(s)], [0.3])
-        label.set_text(f"t = {T[i]:5.2f} s   view = 10^{np.log10(s):+.1f} m   (rings a decade apart)")
-        return rings + [marker, label]
-
-    anim = FuncAnimation(fig, draw, frames=k.size, blit=False)
-    out_file = Path(out_file)
-    out_file.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out_file.parent, suffix=".gif")
-    os.close(fd)
-    anim.save(tmp, writer=PillowWriter(fps=fps))
-    os.replace(tmp, out_file)
-    plt.close(fig)
-    return out_file
-
-
-def command(args):
-    """``python -m pchip camera``: validate everything, then write."""
-    from .cli import CommandError
-    try:
-        keys = load_keyframes(args.keys)
-        path = CameraPath(keys)
-        text = frames_csv(path, args.fps)
-    except ValueError as exc:
-        raise CommandError(str(exc)) from None
-    for target in (args.output, args.plot):
-        if target is not None and not Path(target).resolve().parent.is_dir():
-            raise CommandError(f"cannot write {target}: no such directory")
-    if args.output:
-        _write_atomic(args.output, text)
-    else:
-        print(text, end="")
-    if args.plot:
-        plot(path, args.fps, args.plot)
-    if getattr(args, "animate", None):
-        animate(path, args.fps, args.animate)

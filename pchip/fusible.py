@@ -31,6 +31,8 @@ jax.config.update("jax_enable_x64", True)
 import jax.numpy as jnp  # noqa: E402
 from jax import lax  # noqa: E402
 
+__all__ = ["reciprocal"]
+
 #: Subtracting a double's bits from this gives 1/x to within 0.051,
 #: relatively (the exponent is negated, the mantissa linearly approximated).
 _MAGIC = 0x7FDE623822FC16E6

@@ -13,10 +13,20 @@ Tangent rules for unit steps between keys (Figs. 1-3 of the paper):
 
 The harmonic rules use the paper's absolute threshold ``PAPER_EPS = 1e-20``
 (Fig. 11): the tangent is zero when |d_{k-1}|, |d_k| or |Delta_k| is below it.
+
+The basis and :func:`hermite` are plain arithmetic (any array type); the
+tangent rules follow the calling convention of :mod:`pchip._calling`
+(floats or NumPy arrays in, ``rule.kernel(be, ...)`` for other dtypes and
+backends).
 """
 from __future__ import annotations
 
 import numpy as np
+
+from ._calling import float_or_array
+
+__all__ = ["PAPER_EPS", "basis", "basis_derivative", "hermite", "hermite_derivative",
+           "regular_tangent", "harmonic_tangent", "monotone_tangent", "TANGENT_RULES"]
 
 #: The absolute threshold used throughout the paper's listings (Figs. 8-11).
 PAPER_EPS = 1e-20
@@ -63,19 +73,22 @@ def _floats(xp, *arrays):
     return out
 
 
-def regular_tangent(d_prev, d_next, xp=np):
+@float_or_array
+def regular_tangent(be, d_prev, d_next):
     """Regular rule: the mean of the adjacent differences, (d_{k-1} + d_k) / 2."""
-    d_prev, d_next = _floats(xp, d_prev, d_next)
+    d_prev, d_next = _floats(be.xp, d_prev, d_next)
     return 0.5 * (d_prev + d_next)
 
 
-def harmonic_tangent(d_prev, d_next, eps=PAPER_EPS, xp=np):
+@float_or_array
+def harmonic_tangent(be, d_prev, d_next, eps=PAPER_EPS):
     """Eqs. (2)-(3): m_k = 2 / (1/d_{k-1} + 1/d_k), zero near the singularities.
 
     As in Fig. 11, m_k = 0 when |d_{k-1}| < eps, |d_k| < eps or
     |Delta_k| < eps.  Without the monotonic constraint the tangent blows up
     where the differences change sign and Delta_k nearly cancels (Fig. 2).
     """
+    xp = be.xp
     d_prev, d_next = _floats(xp, d_prev, d_next)
     with np.errstate(all="ignore"):
         delta = 1.0 / d_prev + 1.0 / d_next
@@ -84,14 +97,16 @@ def harmonic_tangent(d_prev, d_next, eps=PAPER_EPS, xp=np):
     return xp.where(zero, 0.0, m)
 
 
-def monotone_tangent(d_prev, d_next, eps=PAPER_EPS, xp=np):
+@float_or_array
+def monotone_tangent(be, d_prev, d_next, eps=PAPER_EPS):
     """Eq. (4): the harmonic tangent, set to zero where d_{k-1} d_k < 0."""
-    d_prev, d_next = _floats(xp, d_prev, d_next)
+    d_prev, d_next = _floats(be.xp, d_prev, d_next)
     with np.errstate(over="ignore", under="ignore"):  # the product's sign survives both
         opposite = d_prev * d_next < 0.0
-    return xp.where(opposite, 0.0, harmonic_tangent(d_prev, d_next, eps, xp=xp))
+    return be.xp.where(opposite, 0.0, harmonic_tangent.kernel(be, d_prev, d_next, eps))
 
 
+#: The tangent rules by name (``Spline(tangents=...)``).
 TANGENT_RULES = {
     "regular": regular_tangent,
     "harmonic": harmonic_tangent,

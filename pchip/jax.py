@@ -65,8 +65,12 @@ from .backend import NUMPY  # noqa: E402
 from .fusible import reciprocal as _fusible_reciprocal  # noqa: E402
 from .hermite import hermite, hermite_derivative  # noqa: E402
 from .solver import DEFAULT_METHOD, check_method, solve, solve_hermite  # noqa: E402
-from .spline import InverseTables, _inverse as _spline_inverse  # noqa: E402
+from .piecewise import InverseTables, curve_inverse  # noqa: E402
 from .validation import real_array  # noqa: E402
+
+__all__ = ["JaxBackend", "BACKEND", "COMPILER_OPTIONS", "pchip_value", "inverse_kernel", "inverse",
+           "hermite_inverse_kernel", "inverse_hermite", "real_jax_array", "paper_poly3",
+           "paper_poly3_code", "paper_newton", "spline_inverse"]
 
 _SIGN_OFF = 0x7FFFFFFFFFFFFFFF
 
@@ -270,15 +274,17 @@ def pchip_value(x0, x1, x2, x3, t):
 
 
 @functools.partial(jax.custom_jvp, nondiff_argnums=(5,))
-def _inverse(x0, x1, x2, x3, y, method):
+def inverse_kernel(x0, x1, x2, x3, y, method):
+    """The inverse on float64 arrays of one shape, unjitted and unchecked (to
+    trace inside a caller's loop), differentiable by the implicit function theorem."""
     return solve(BACKEND, x0, x1, x2, x3, y, method=method)
 
 
-@_inverse.defjvp
+@inverse_kernel.defjvp
 def _inverse_jvp(method, primals, tangents):
     x0, x1, x2, x3, y = primals
     dx0, dx1, dx2, dx3, dy = tangents
-    t = _inverse(x0, x1, x2, x3, y, method)
+    t = inverse_kernel(x0, x1, x2, x3, y, method)
     value = functools.partial(pchip_value, t=t)
     _, dP = jax.jvp(value, (x0, x1, x2, x3), (dx0, dx1, dx2, dx3))
     m1 = _tangent(x1 - x0, x2 - x1)
@@ -344,7 +350,7 @@ def _float64_broadcast(names, arrays):
 
 @_jit_outermost("method")
 def _inverse_jit(x0, x1, x2, x3, y, method):
-    return _inverse(x0, x1, x2, x3, y, method)
+    return inverse_kernel(x0, x1, x2, x3, y, method)
 
 
 def inverse(x0, x1, x2, x3, y, *, method=DEFAULT_METHOD):
@@ -390,17 +396,17 @@ def inverse_hermite(x1, x2, m1, m2, y, *, method=DEFAULT_METHOD):
 
 def paper_poly3(x0, x1, x2, x3, y):
     """Fig. 11 (InvPCHIP_Poly3) traced in JAX, from the mirror's own code."""
-    return _paper._inv_pchip_poly3(x0, x1, x2, x3, y, xp=jnp)
+    return _paper.inv_pchip_poly3.kernel(BACKEND, x0, x1, x2, x3, y)
 
 
 def paper_poly3_code(x0, x1, x2, x3, y):
     """Poly3's branch code (see :func:`pchip.paper.poly3`) traced in JAX."""
-    return _paper._inv_pchip_poly3(x0, x1, x2, x3, y, xp=jnp, return_root=True)[1]
+    return _paper.inv_pchip_poly3.kernel(BACKEND, x0, x1, x2, x3, y, return_root=True)[1]
 
 
 def paper_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=_paper.NEWTON_MAX_ITER):
     """Eqs. (10)-(11) for one segment, as a ``while_loop`` (a scalar call in C)."""
-    m1, m2 = _paper.tangents(x0, x1, x2, x3, xp=jnp)
+    m1, m2 = _paper.tangents.kernel(BACKEND, x0, x1, x2, x3)
 
     def cond(state):
         _, n, done = state
@@ -408,7 +414,7 @@ def paper_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=_paper.NEWTON_MAX_ITER)
 
     def body(state):
         t, n, _ = state
-        t_new, flat = _paper.newton_step(x1, x2, m1, m2, y, t, xp=jnp)
+        t_new, flat = _paper.newton_step.kernel(BACKEND, x1, x2, m1, m2, y, t)
         done = flat | (jnp.abs(t_new - t) < delta) | jnp.isnan(t_new)
         return t_new, n + 1, done
 
@@ -424,5 +430,5 @@ def paper_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=_paper.NEWTON_MAX_ITER)
 def spline_inverse(tables, y, method="accurate", log=False, uniform=True, decreasing=False):
     """:meth:`pchip.Spline.inverse` in JAX (``backend="jax"``)."""
     tables = InverseTables(*(jnp.asarray(a) for a in tables))
-    return _spline_inverse(BACKEND, tables, jnp.asarray(y, dtype=jnp.float64), method, log, uniform,
-                           decreasing, hermite_solver=_hermite_solver)
+    return curve_inverse(BACKEND, tables, jnp.asarray(y, dtype=jnp.float64), method=method, log=log,
+                         uniform=uniform, decreasing=decreasing, hermite_solver=_hermite_solver)

@@ -9,6 +9,9 @@ Quirks are kept on purpose; the project's own solvers live in
 
 All functions take Python floats (and return a float) or NumPy arrays that
 broadcast (and return an array), with the same result element by element.
+Each is written once, as an array kernel reachable as ``f.kernel(be, ...)``
+(see :mod:`pchip._calling`): the same code on arrays of any float dtype
+(the study's float32 and x87 rows) or in JAX (``be = pchip.jax.BACKEND``).
 
 Two gaps in the published listings had to be filled:
 
@@ -26,6 +29,12 @@ from ._calling import float_or_array
 from .hermite import (PAPER_EPS, basis, basis_derivative, harmonic_tangent,  # noqa: F401
                       hermite, hermite_derivative, monotone_tangent, regular_tangent)
 
+__all__ = ["ROOT_TOL", "ROOT_NONE", "ROOT_POLY2", "ROOT_T1", "ROOT_T2", "ROOT_T3", "NEWTON_MAX_ITER",
+           "PAPER_EPS", "basis", "basis_derivative", "hermite", "hermite_derivative",
+           "regular_tangent", "harmonic_tangent", "monotone_tangent",
+           "tangents", "pchip", "cubic_coefficients", "poly1", "poly2", "poly3", "cx_power",
+           "cx_inv", "cx_mult", "inv_pchip_poly3", "newton_step", "inv_pchip_newton"]
+
 #: Root-acceptance tolerance e0 of Fig. 10.
 ROOT_TOL = 1e-7
 
@@ -36,39 +45,31 @@ ROOT_NONE, ROOT_POLY2, ROOT_T1, ROOT_T2, ROOT_T3 = -1, 0, 1, 2, 3
 NEWTON_MAX_ITER = 100
 
 
-def tangents(x0, x1, x2, x3, xp=np):
+@float_or_array
+def tangents(be, x0, x1, x2, x3):
     """Eqs. (1)-(4) as coded in Fig. 11: the monotone harmonic tangents m1, m2.
 
     d_k = x_{k+1} - x_k; m_k = 2 / (1/d_{k-1} + 1/d_k), set to 0 when
     d_{k-1} d_k < 0 or when |d_{k-1}|, |d_k| or |Delta_k| < 1e-20.
     """
     d0, d1, d2 = x1 - x0, x2 - x1, x3 - x2
-    return monotone_tangent(d0, d1, xp=xp), monotone_tangent(d1, d2, xp=xp)
+    return monotone_tangent.kernel(be, d0, d1), monotone_tangent.kernel(be, d1, d2)
 
 
 @float_or_array
-def pchip(x0, x1, x2, x3, t):
+def pchip(be, x0, x1, x2, x3, t):
     """Eqs. (1)-(9): the paper's PCHIP on the segment [x1, x2], t in [0, 1]."""
-    return _pchip(x0, x1, x2, x3, t)
-
-
-def _pchip(x0, x1, x2, x3, t, xp=np):
-    """:func:`pchip` on arrays of any float dtype, in the array namespace ``xp``."""
-    m1, m2 = tangents(x0, x1, x2, x3, xp=xp)
+    m1, m2 = tangents.kernel(be, x0, x1, x2, x3)
     return hermite(x1, x2, m1, m2, t)
 
 
 @float_or_array
-def cubic_coefficients(x0, x1, x2, x3, y):
+def cubic_coefficients(be, x0, x1, x2, x3, y):
     """Eqs. (13)-(16): A, B, C, D of f(t) = A t^3 + B t^2 + C t + D (Eq. 12).
 
     Evaluated in the order of Fig. 11 (A = 2 x1 - 2 x2 + m1 + m2, ...).
     """
-    return _cubic_coefficients(x0, x1, x2, x3, y)
-
-
-def _cubic_coefficients(x0, x1, x2, x3, y, xp=np):
-    m1, m2 = tangents(x0, x1, x2, x3, xp=xp)
+    m1, m2 = tangents.kernel(be, x0, x1, x2, x3)
     A = 2.0 * x1 - 2.0 * x2 + m1 + m2
     B = -3.0 * x1 + 3.0 * x2 - 2.0 * m1 - m2
     C = m1
@@ -81,12 +82,26 @@ def _accept(t):
     return (t >= 0.0) & (t <= 1.0)
 
 
-def _poly1(C, D, xp=np):
+@float_or_array
+def poly1(be, C, D):
+    """Fig. 8: solve C t + D = 0 for 0 <= t <= 1.
+
+    Returns 0.5 when |C| < 1e-20 (so x1 == x2 gives t = 0.5), -1 when the
+    root lies outside [0, 1].
+    """
+    xp = be.xp
     t = -D / C
     return xp.where(xp.abs(C) < PAPER_EPS, 0.5, xp.where(_accept(t), t, -1.0))
 
 
-def _poly2(B, C, D, xp=np):
+@float_or_array
+def poly2(be, B, C, D):
+    """Fig. 9: solve B t^2 + C t + D = 0 for 0 <= t <= 1, -1 when none.
+
+    Calls Poly1 when |B| < 1e-20; a discriminant below 1e-20 in magnitude is
+    treated as a double root; the root -(C - sqrt(c2)) / (2B) is tried first.
+    """
+    xp = be.xp
     c1 = 1.0 / (2.0 * B)
     c2 = C * C - 4.0 * B * D
     x = -C * c1
@@ -96,33 +111,15 @@ def _poly2(B, C, D, xp=np):
     t2 = -c1 * (C + c3)
     distinct = xp.where(_accept(t1), t1, xp.where(_accept(t2), t2, -1.0))
     out = xp.where(c2 < 0.0, -1.0, xp.where(xp.abs(c2) < PAPER_EPS, identical, distinct))
-    return xp.where(xp.abs(B) < PAPER_EPS, _poly1(C, D, xp), out)
-
-
-@float_or_array
-def poly1(C, D):
-    """Fig. 8: solve C t + D = 0 for 0 <= t <= 1.
-
-    Returns 0.5 when |C| < 1e-20 (so x1 == x2 gives t = 0.5), -1 when the
-    root lies outside [0, 1].
-    """
-    return _poly1(C, D)
-
-
-@float_or_array
-def poly2(B, C, D):
-    """Fig. 9: solve B t^2 + C t + D = 0 for 0 <= t <= 1, -1 when none.
-
-    Calls Poly1 when |B| < 1e-20; a discriminant below 1e-20 in magnitude is
-    treated as a double root; the root -(C - sqrt(c2)) / (2B) is tried first.
-    """
-    return _poly2(B, C, D)
+    return xp.where(xp.abs(B) < PAPER_EPS, poly1.kernel(be, C, D), out)
 
 
 # --- Fig. 7 and Fig. 12: complex helpers, each a (real, imag) pair -----------
 
-def cx_power(bx, by, e, xp=np):
+@float_or_array
+def cx_power(be, bx, by, e):
     """Fig. 7, CX_Power: the principal value of b^e by polar form."""
+    xp = be.xp
     L1 = xp.sqrt(bx * bx + by * by)
     L2 = L1 ** e
     A2 = e * xp.arctan2(by, bx)
@@ -140,8 +137,9 @@ def cx_mult(ux, uy, vx, vy):
     return ux * vx - uy * vy, ux * vy + uy * vx
 
 
-def _poly3(A, B, C, D, xp=np):
+def _poly3(be, A, B, C, D):
     """Fig. 10 in arrays; returns (t, branch code)."""
+    xp = be.xp
     e0 = ROOT_TOL
     e1 = 1.0 + e0
     a0 = 9.0 * A * B * C - 27.0 * A * A * D - 2.0 * B * B * B     # Eq. (17)
@@ -156,7 +154,7 @@ def _poly3(A, B, C, D, xp=np):
     sq = xp.sqrt(xp.abs(b0))
     b1x = xp.where(b0 >= 0.0, a0 + sq, a0)
     b1y = xp.where(b0 >= 0.0, 0.0 * sq, sq)
-    u3x, u3y = cx_power(b1x, b1y, 1.0 / 3.0, xp)                    # Eq. (22)
+    u3x, u3y = cx_power.kernel(be, b1x, b1y, 1.0 / 3.0)             # Eq. (22)
     ix, iy = cx_inv(u3x, u3y)
     u4 = -B / (3.0 * A)                                             # Eq. (23)
     v1x, v1y = -u0 * u3x, -u0 * u3y
@@ -180,13 +178,13 @@ def _poly3(A, B, C, D, xp=np):
     t = xp.where(ok2, t2x, xp.where(ok1, t1x, xp.where(ok3, t3x, -1.0)))
     code = xp.where(ok2, ROOT_T2, xp.where(ok1, ROOT_T1, xp.where(ok3, ROOT_T3, ROOT_NONE)))
     small = xp.abs(A) < PAPER_EPS
-    t = xp.where(small, _poly2(B, C, D, xp), t)
+    t = xp.where(small, poly2.kernel(be, B, C, D), t)
     code = xp.where(small, ROOT_POLY2, code)
     return t, code
 
 
 @float_or_array
-def poly3(A, B, C, D, return_root=False):
+def poly3(be, A, B, C, D, *, return_root=False):
     """Fig. 10: solve A t^3 + B t^2 + C t + D = 0 for a root near [0, 1].
 
     Eqs. (17)-(25) with the listing's choices: Poly2 when |A| < 1e-20; roots
@@ -199,30 +197,25 @@ def poly3(A, B, C, D, return_root=False):
     for t1, t2, t3; 0 where |A| < 1e-20 sent it to Poly2 (whatever Poly2
     found); -1 where no root was accepted.
     """
-    t, code = _poly3(A, B, C, D)
+    t, code = _poly3(be, A, B, C, D)
     return (t, code) if return_root else t
 
 
 @float_or_array
-def inv_pchip_poly3(x0, x1, x2, x3, y):
+def inv_pchip_poly3(be, x0, x1, x2, x3, y, *, return_root=False):
     """Fig. 11: the analytic inverse of PCHIP, clamped to [0, 1].
 
     Tangents by Eqs. (1)-(4), coefficients by Eqs. (13)-(16), root by Poly3.
     The -1 of "no root" clamps to 0, and x1 == x2 gives 0.5 (through Poly1).
+    With ``return_root=True`` also Poly3's branch code (see :func:`poly3`).
     """
-    return _inv_pchip_poly3(x0, x1, x2, x3, y)
-
-
-def _inv_pchip_poly3(x0, x1, x2, x3, y, xp=np, return_root=False):
-    """:func:`inv_pchip_poly3` on arrays of any float dtype, in namespace ``xp``
-    (with ``return_root=True`` also Poly3's branch code)."""
-    t, code = _poly3(*_cubic_coefficients(x0, x1, x2, x3, y, xp=xp), xp=xp)
-    t = xp.clip(t, 0.0, 1.0)
+    t, code = _poly3(be, *cubic_coefficients.kernel(be, x0, x1, x2, x3, y))
+    t = be.xp.clip(t, 0.0, 1.0)
     return (t, code) if return_root else t
 
 
 @float_or_array
-def inv_pchip_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=NEWTON_MAX_ITER):
+def inv_pchip_newton(be, x0, x1, x2, x3, y, delta=1e-9, max_iter=NEWTON_MAX_ITER):
     """Eqs. (10)-(11): InvPCHIP by Newton's method from t0 = 0.5.
 
     t_{n+1} = t_n - f(t_n) / f'(t_n) with f(t) = PCHIP(t) - y, stopping when
@@ -230,28 +223,28 @@ def inv_pchip_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=NEWTON_MAX_ITER):
     rule for f'(t_n) = 0; we stop after ``max_iter`` (100) steps, and where
     f'(t_n) = 0 the iteration stops at t_n (so x1 == x2, where f' is
     identically 0, returns 0.5 as the analytic method does).  The result is
-    clamped to [0, 1] like Fig. 11's.  NaN input stays NaN.
+    clamped to [0, 1] like Fig. 11's.  NaN input stays NaN.  The loop runs
+    on the host (``be.xp`` NumPy); :func:`pchip.jax.paper_newton` is the JAX
+    form of it.
     """
-    return _inv_pchip_newton(x0, x1, x2, x3, y, delta, max_iter)
-
-
-def newton_step(x1, x2, m1, m2, y, t, xp=np):
-    """One step of Eq. (10) on f of Eq. (11): (t_{n+1}, f'(t_n) == 0)."""
-    f = hermite(x1, x2, m1, m2, t) - y
-    fp = hermite_derivative(x1, x2, m1, m2, t)
-    flat = fp == 0.0
-    return xp.where(flat, t, t - f / xp.where(flat, 1.0, fp)), flat
-
-
-def _inv_pchip_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=NEWTON_MAX_ITER):
-    m1, m2 = tangents(x0, x1, x2, x3)
-    t = np.full_like(y, 0.5)
+    xp = be.xp
+    m1, m2 = tangents.kernel(be, x0, x1, x2, x3)
+    t = xp.full_like(y, 0.5)
     active = np.ones(np.shape(y), dtype=bool)
     for _ in range(int(max_iter)):
         if not active.any():
             break
-        t_new, flat = newton_step(x1, x2, m1, m2, y, t)
-        step = np.abs(t_new - t)
-        t = np.where(active, t_new, t)
-        active &= ~flat & ~(step < delta) & ~np.isnan(t_new)
-    return np.clip(t, 0.0, 1.0)
+        t_new, flat = newton_step.kernel(be, x1, x2, m1, m2, y, t)
+        step = xp.abs(t_new - t)
+        t = xp.where(active, t_new, t)
+        active &= ~flat & ~(step < delta) & ~xp.isnan(t_new)
+    return xp.clip(t, 0.0, 1.0)
+
+
+@float_or_array
+def newton_step(be, x1, x2, m1, m2, y, t):
+    """One step of Eq. (10) on f of Eq. (11): (t_{n+1}, f'(t_n) == 0)."""
+    f = hermite(x1, x2, m1, m2, t) - y
+    fp = hermite_derivative(x1, x2, m1, m2, t)
+    flat = fp == 0.0
+    return be.xp.where(flat, t, t - f / be.xp.where(flat, 1.0, fp)), flat

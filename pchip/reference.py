@@ -17,12 +17,15 @@ from __future__ import annotations
 import mpmath
 import numpy as np
 
+__all__ = ["DEFAULT_DPS", "as_mpf", "pchip_exact", "derivative_exact", "inverse_exact",
+           "inverse_exact_array", "ulp_spacing_exponent", "ulp_error", "ulp_errors"]
+
 #: Working precision (decimal digits); results are correct to >= 40 digits.
 DEFAULT_DPS = 60
 
 
-def _mpf(x):
-    # float -> mpf is exact for every finite double.
+def as_mpf(x):
+    """The double ``x`` as an mpf, exactly (float -> mpf is exact for every finite double)."""
     return mpmath.mpf(float(x))
 
 
@@ -38,7 +41,7 @@ def _tangent(d_prev, d_next, eps):
 
 
 def _segment(x0, x1, x2, x3, eps):
-    x0, x1, x2, x3 = (_mpf(v) for v in (x0, x1, x2, x3))
+    x0, x1, x2, x3 = (as_mpf(v) for v in (x0, x1, x2, x3))
     m1 = _tangent(x1 - x0, x2 - x1, eps)
     m2 = _tangent(x2 - x1, x3 - x2, eps)
     # Coefficients of Eq. (12) without D: P(t) = x1 + C t + B t^2 + A t^3.
@@ -51,7 +54,7 @@ def pchip_exact(x0, x1, x2, x3, t, dps=DEFAULT_DPS, eps=0.0):
     """Exact PCHIP (Eqs. 1-9) of the doubles x0..x3 at t, as an mpf."""
     with mpmath.workdps(dps):
         x1m, _, A, B, C = _segment(x0, x1, x2, x3, eps)
-        t = _mpf(t) if not isinstance(t, mpmath.mpf) else t
+        t = as_mpf(t) if not isinstance(t, mpmath.mpf) else t
         return +(x1m + t * (C + t * (B + t * A)))
 
 
@@ -59,7 +62,7 @@ def derivative_exact(x0, x1, x2, x3, t, dps=DEFAULT_DPS, eps=0.0):
     """dP/dt of the exact PCHIP at t (an mpf), for checking dt/dy = 1 / P'(t)."""
     with mpmath.workdps(dps):
         _, _, A, B, C = _segment(x0, x1, x2, x3, eps)
-        t = _mpf(t) if not isinstance(t, mpmath.mpf) else t
+        t = as_mpf(t) if not isinstance(t, mpmath.mpf) else t
         return +(C + t * (2 * B + 3 * A * t))
 
 
@@ -73,7 +76,7 @@ def inverse_exact(x0, x1, x2, x3, y, dps=DEFAULT_DPS, eps=0.0):
         return mpmath.mpf("nan")
     with mpmath.workdps(dps):
         x1m, x2m, A, B, C = _segment(x0, x1, x2, x3, eps)
-        ym = _mpf(y)
+        ym = as_mpf(y)
         if x1m == x2m:
             return mpmath.mpf("0.5")
         sign = 1 if x2m > x1m else -1

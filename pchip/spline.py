@@ -35,29 +35,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from typing import NamedTuple
-
 from .backend import NUMPY
 from .hermite import TANGENT_RULES, hermite
-from .solver import DEFAULT_METHOD, check_method, solve_hermite
+from .piecewise import InverseTables, curve_inverse, locate
+from .solver import DEFAULT_METHOD, check_method
 from .validation import real_array
 
-__all__ = ["Spline", "InverseTables"]
-
-
-class InverseTables(NamedTuple):
-    """What the inverse needs of a monotone curve: one entry per key or segment.
-
-    keys (log-values for LPCHIP), search (keys oriented increasing), the
-    segments' left and right tangents (in units of the segment), knots, steps.
-    """
-
-    keys: object
-    search: object
-    m_left: object
-    m_right: object
-    knots: object
-    steps: object
+__all__ = ["Spline"]
 
 
 class Spline:
@@ -163,8 +147,8 @@ class Spline:
                                      uniform=self.uniform, decreasing=self._decreasing)
         y = real_array("y", y)
         with np.errstate(all="ignore"):
-            k, t = _locate(NUMPY, self._tables, y, method, self.log, self._decreasing)
-            u = _to_u(NUMPY, self._tables, k, t, self.uniform)
+            u = curve_inverse(NUMPY, self._tables, y, method=method, log=self.log,
+                              uniform=self.uniform, decreasing=self._decreasing)
         return u if u.ndim else float(u)
 
     def locate(self, y, *, method=DEFAULT_METHOD):
@@ -176,42 +160,8 @@ class Spline:
         if not self.is_monotone():
             raise ValueError("inverse needs monotone keys and tangents='monotone'")
         with np.errstate(all="ignore"):
-            return _locate(NUMPY, self._tables, real_array("y", y), method, self.log, self._decreasing)
-
-
-def _locate(be, tables, y, method, log, decreasing, hermite_solver=solve_hermite):
-    """Segment search plus the per-segment inverse: (k, t), in backend ``be``
-    (``hermite_solver``: pchip.jax passes its differentiable one)."""
-    xp = be.xp
-    keys, search, m_left, m_right = tables.keys, tables.search, tables.m_left, tables.m_right
-    # LPCHIP: y <= 0 is below every (positive) key: -inf clamps it.
-    w = xp.where(y > 0, xp.log(xp.where(y > 0, y, 1.0)), -xp.inf) if log else y
-    w = xp.where(xp.isnan(y), xp.nan, w)
-    target = -w if decreasing else w
-    k = xp.clip(xp.searchsorted(search, target, side="left") - 1, 0, keys.shape[0] - 2)
-    t = hermite_solver(be, keys[k], keys[k + 1], m_left[k], m_right[k], w, method=method)
-    # Keep the first u of a plateau that spans the target.
-    t = xp.where(keys[k] == keys[k + 1], 0.0, t)
-    # The clamping rule, also where an end segment is a plateau: beyond the
-    # range, the end knots (k and t chosen so that u is that knot exactly).
-    below, above = target < search[0], target > search[-1]
-    k = xp.where(below, 0, xp.where(above, keys.shape[0] - 2, k))
-    t = xp.where(below, 0.0, xp.where(above, 1.0, t))
-    return k, xp.where(xp.isnan(w), xp.nan, t)
-
-
-def _to_u(be, tables, k, t, uniform):
-    """u = u_k + h_k t, exactly u_k or u_(k+1) at t = 0 or 1, NaN kept."""
-    xp = be.xp
-    u = tables.knots[k] + t if uniform else tables.knots[k] + tables.steps[k] * t
-    u = xp.where(t == 0, tables.knots[k], xp.where(t == 1, tables.knots[k + 1], u))
-    return xp.where(xp.isnan(t), xp.nan, u)
-
-
-def _inverse(be, tables, y, method, log, uniform, decreasing, hermite_solver=solve_hermite):
-    """Segment search plus the per-segment inverse, in backend ``be`` (u values)."""
-    k, t = _locate(be, tables, y, method, log, decreasing, hermite_solver)
-    return _to_u(be, tables, k, t, uniform)
+            return locate(NUMPY, self._tables, real_array("y", y), method=method, log=self.log,
+                          decreasing=self._decreasing)
 
 
 def _uniform_tangents(keys, rule):

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import sympy as sp
 
+__all__ = ["hermite_basis", "residual", "cubic_coefficients", "paper_roots", "cubic", "newton_update"]
+
 t, y = sp.symbols("t y")
 x1, x2, m1, m2 = sp.symbols("x1 x2 m1 m2")
 A, B, C, D = sp.symbols("A B C D")

@@ -19,9 +19,9 @@ import oracle  # noqa: E402
 
 from pchip import inverse, paper  # noqa: E402
 from pchip import jax as pj  # noqa: E402
-from pchip.sampling import adversarial, sample, whole_range  # noqa: E402
+from pchip.study.sampling import adversarial, sample, whole_range  # noqa: E402
 
-#: The order of the rows of one round of pchip.sampling.adversarial.
+#: The order of the rows of one round of pchip.study.sampling.adversarial.
 ADVERSARIAL_ROUND = (["y at, next to, 3 ulps from a key"] * 6 + ["flat end tangents, y near an end"] * 8
                      + ["tiny span far from zero"] + ["very unequal neighbour steps"] * 2
                      + ["decreasing segment"] + ["subnormal and huge scales"] * 4)
@@ -38,7 +38,7 @@ def families(quick):
     labels = np.array(ADVERSARIAL_ROUND * (cases.shape[1] // len(ADVERSARIAL_ROUND)))
     for label in dict.fromkeys(ADVERSARIAL_ROUND):
         out[f"adversarial: {label}"] = cases[:, labels == label]
-    out["whole double range (pchip.sampling.whole_range)"] = whole_range(
+    out["whole double range (pchip.study.sampling.whole_range)"] = whole_range(
         10 * n, np.random.default_rng(2026))
     return out
 

@@ -11,8 +11,8 @@ import pytest
 from pchip import camera
 
 ROOT = Path(__file__).resolve().parents[1]
-EXAMPLE = ROOT / "examples" / "flythrough.json"
-ZOOM = ROOT / "examples" / "zoom_1e-16_to_1e26.json"
+EXAMPLE = ROOT / "pchip" / "examples" / "flythrough.json"
+ZOOM = ROOT / "pchip" / "examples" / "zoom_1e-16_to_1e26.json"
 
 
 def run(*args):
@@ -130,3 +130,41 @@ def test_unreadable_files(tmp_path):
     assert r.returncode != 0 and "not valid JSON" in r.stderr
     r = run(str(EXAMPLE), "-o", str(tmp_path / "no" / "such" / "dir.csv"))
     assert r.returncode != 0 and "cannot write" in r.stderr
+
+
+@pytest.mark.parametrize("flag", ["-o", "--plot", "--animate"])
+def test_an_unwritable_destination_writes_nothing(tmp_path, flag):
+    folder = tmp_path / "existing_dir"
+    folder.mkdir()
+    csv_out = tmp_path / "frames.csv"
+    target = str(folder) if flag == "-o" else str(tmp_path / "missing" / "p.png")
+    args = [flag, target] if flag == "-o" else ["-o", str(csv_out), flag, target]
+    r = run(str(EXAMPLE), *args)
+    assert r.returncode == 1 and "cannot write" in r.stderr and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["existing_dir"]
+    assert list(folder.iterdir()) == []
+
+
+def test_too_many_frames_is_refused_before_any_allocation(tmp_path):
+    r = run(str(EXAMPLE), "--fps", "1e9", "-o", str(tmp_path / "f.csv"))
+    assert r.returncode == 1 and "frames" in r.stderr and "Traceback" not in r.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_closed_pipe_is_not_a_traceback():
+    proc = subprocess.Popen([sys.executable, "-m", "pchip", "camera", str(EXAMPLE), "--fps", "2000"],
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.read(100)
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    proc.wait(timeout=60)
+    assert "Traceback" not in err and "BrokenPipe" not in err
+
+
+def test_examples_ship_as_package_data():
+    for name in camera.EXAMPLES:
+        keys = camera.example_keyframes(name)
+        assert keys.times.size >= 2
+    with pytest.raises(ValueError, match="no example"):
+        camera.example_keyframes("nope")

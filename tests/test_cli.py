@@ -1,7 +1,10 @@
 """The command line: help, refusals, and the quick reproduction (deterministic)."""
 import json
+import os
+import shutil
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -27,13 +30,50 @@ def test_unknown_option_is_one_line_and_nonzero():
     assert out.returncode != 0 and "Traceback" not in out.stderr
 
 
+def build_wheel(folder):
+    """``pip wheel .`` into ``folder``, installed (without dependencies) into ``folder/site``.
+
+    Built from a copy of the sources, so that no stale build/ of the checkout
+    can slip into the wheel and nothing is written into the checkout.
+    """
+    tree = folder / "tree"
+    shutil.copytree(ROOT / "pchip", tree / "pchip", ignore=shutil.ignore_patterns("__pycache__"))
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy(ROOT / name, tree / name)
+    pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "--quiet"]
+    subprocess.run([*pip, "wheel", "--no-deps", "-w", str(folder), str(tree)], check=True,
+                   capture_output=True, cwd=folder)
+    (wheel,) = folder.glob("pchip-*.whl")
+    subprocess.run([*pip, "install", "--no-deps", "--target", str(folder / "site"), str(wheel)],
+                   check=True, capture_output=True, cwd=folder)
+    return wheel, folder / "site"
+
+
 @pytest.fixture(scope="module")
 def quick_runs(tmp_path_factory):
-    dirs = [tmp_path_factory.mktemp(f"run{i}") for i in range(2)]
-    for d in dirs:
-        out = run("reproduce", "--quick", "--no-progress", "--out", str(d))
-        assert out.returncode == 0, out.stderr
-    return dirs
+    """Two quick reproductions: one from the checkout, one from the installed wheel,
+    run from an empty working directory elsewhere."""
+    source, installed = tmp_path_factory.mktemp("source"), tmp_path_factory.mktemp("installed")
+    out = run("reproduce", "--quick", "--no-progress", "--out", str(source))
+    assert out.returncode == 0, out.stderr
+    wheel, site = build_wheel(tmp_path_factory.mktemp("wheel"))
+    elsewhere = tmp_path_factory.mktemp("elsewhere")
+    env = {**os.environ, "PYTHONPATH": str(site)}
+    where = subprocess.run([sys.executable, "-c", "import pchip; print(pchip.__file__)"],
+                           capture_output=True, text=True, cwd=elsewhere, env=env)
+    assert where.stdout.strip() == str(site / "pchip" / "__init__.py"), where
+    out = subprocess.run([sys.executable, "-m", "pchip", "reproduce", "--quick", "--no-progress",
+                          "--out", str(installed)], capture_output=True, text=True, cwd=elsewhere, env=env)
+    assert out.returncode == 0, out.stderr
+    assert list(elsewhere.iterdir()) == [], "the installed run wrote outside --out"
+    return source, installed, wheel
+
+
+def test_the_wheel_ships_its_data(quick_runs):
+    names = zipfile.ZipFile(quick_runs[2]).namelist()
+    for name in ("pchip/study/csrc/paper_listing.cpp", "pchip/study/pchip.mplstyle",
+                 "pchip/examples/flythrough.json", "pchip/examples/zoom_1e-16_to_1e26.json"):
+        assert name in names
 
 
 def test_quick_reproduction_writes_every_file(quick_runs):
@@ -58,7 +98,8 @@ def test_quick_reproduction_writes_every_file(quick_runs):
 
 
 def test_quick_reproduction_is_deterministic(quick_runs):
-    a, b = quick_runs
+    """The checkout's run and the wheel's give the same bytes (timings apart)."""
+    a, b = quick_runs[:2]
     files = sorted(p.relative_to(a) for p in a.rglob("*") if p.is_file())
     assert files == sorted(p.relative_to(b) for p in b.rglob("*") if p.is_file())
     for rel in files:
@@ -68,3 +109,24 @@ def test_quick_reproduction_is_deterministic(quick_runs):
     sa, sb = (json.loads((d / "results" / "section3.json").read_text()) for d in (a, b))
     sa.pop("timing"), sb.pop("timing")
     assert sa == sb
+
+
+@pytest.mark.parametrize("args, word", [
+    (("shard", "--batch", "0"), "--batch"),
+    (("shard", "--samples", "-5"), "--samples"),
+    (("camera", "x.json", "--fps", "inf"), "--fps"),
+])
+def test_argument_types_refuse_in_one_line(args, word):
+    out = run(*args)
+    assert out.returncode == 2 and word in out.stderr and "Traceback" not in out.stderr
+
+
+def test_version():
+    out = run("--version")
+    assert out.returncode == 0 and out.stdout.startswith("pchip ")
+
+
+def test_report_without_results_is_one_line(tmp_path):
+    out = run("report", "--out", str(tmp_path))
+    assert out.returncode == 1 and "not found" in out.stderr and "Traceback" not in out.stderr
+    assert list(tmp_path.iterdir()) == []

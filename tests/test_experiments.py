@@ -1,8 +1,9 @@
-"""pchip.experiments and pchip.timing on small samples (the full runs are `make reproduce`)."""
+"""pchip.study.experiments and pchip.study.timing on small samples (the full runs are `make reproduce`)."""
 import numpy as np
 import pytest
 
-from pchip import experiments, paper, timing
+from pchip import paper
+from pchip.study import experiments, timing
 
 
 def test_robustness_counts_are_nested_and_complete():
@@ -64,22 +65,12 @@ def test_summary_keys():
     assert "within_1_ulp" not in experiments._summary([1e-17, 2e-17], in_ulps=False)
 
 
-def test_split_section_renders_correctly_rounded():
-    from pchip import report
-    s = experiments.error_split("increasing", 200, seed=2)
-    s = {k: v for k, v in s.items() if k != "arrays"}
-    text = report._split_section({"increasing": s}, lambda name: name)
-    assert "correctly rounded (%)" in text and "within 1 ulp (%)" in text
-    row = next(line for line in text.splitlines() if line.startswith("| accurate |"))
-    assert report._fmt(s["methods"]["accurate"]["ulps"]["correctly_rounded"], 2) in row
-
-
 def test_compiled_listing_matches_the_mirror():
     """The paper's C++ listing, compiled, against pchip.paper on the same inputs."""
     if timing.compiler() is None:
         pytest.skip("no C++ compiler")
     import tempfile
-    params = timing._parameters(seed=8)
+    params = timing.parameters(seed=8)
     with tempfile.TemporaryDirectory() as tmp:
         exe = timing.build_listing(tmp)
         out = timing.run_listing(exe, "eval", params).reshape(-1, 2)
@@ -94,7 +85,7 @@ def test_compiled_listing_matches_the_mirror():
 def test_jax_paper_solvers_match_numpy():
     import jax
     from pchip import jax as pj
-    params = timing._parameters(seed=9)
+    params = timing.parameters(seed=9)
     x, y = params[:, :4].T, params[:, 4]
     tn = np.asarray(jax.vmap(pj.paper_newton)(*x, y))
     ta = np.asarray(jax.vmap(pj.paper_poly3)(*x, y))

@@ -4,7 +4,7 @@ import hashlib
 import numpy as np
 import pytest
 
-from pchip import figures
+from pchip.study import figures
 
 
 def _excursions(data, rule, channel=1):

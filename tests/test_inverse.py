@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from pchip import inverse, paper, reference
 from pchip import jax as pj
-from pchip.sampling import adversarial, sample
+from pchip.study.sampling import adversarial, sample
 
 
 def jax_inverse(*args, method="fast"):
@@ -60,7 +60,7 @@ def test_fast_is_bounded_on_adversarial_families(backend):
     # a few ulps of the data, i.e. t is the exact inverse of a nearby y.
     x0, x1, x2, x3, y = cases
     scale = np.maximum(np.abs(x1), np.abs(x2))
-    res = np.array([float(reference.pchip_exact(*c[:4], ti) - reference._mpf(c[4]))
+    res = np.array([float(reference.pchip_exact(*c[:4], ti) - reference.as_mpf(c[4]))
                     for c, ti in zip(cases.T, t)])
     assert np.all(np.abs(res) <= 64 * np.spacing(scale))
 

@@ -8,7 +8,7 @@ import jax.numpy as jnp
 
 from pchip import Spline, inverse, paper, reference
 from pchip import jax as pj
-from pchip.sampling import sample
+from pchip.study.sampling import sample
 
 
 def test_x64_is_enabled():

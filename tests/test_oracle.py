@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import oracle
-from pchip.sampling import whole_range
+from pchip.study.sampling import whole_range
 from strategies import (MAX_DOUBLE, MIN_NORMAL, MIN_SUBNORMAL, finite_doubles,
                         hermite_segments, segments)
 

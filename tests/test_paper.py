@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from pchip import paper
-from pchip.sampling import sample
+from pchip.study.sampling import sample
 
 finite = st.floats(-1e3, 1e3, allow_nan=False)
 unit = st.floats(0.0, 1.0)
@@ -170,7 +170,7 @@ def test_newton_converges_within_cap_on_random_cases():
 ])
 def test_root_selection_percentages(distribution, paper_t1, paper_t2, t3_range):
     """Section III: which root Poly3 returns, on 1e5 cases of Eq. (26)."""
-    from pchip.experiments import root_selection
+    from pchip.study.experiments import root_selection
     r = root_selection(distribution, 100_000, seed=11)
     assert abs(r["t1"] - paper_t1) < 1.0
     assert abs(r["t2"] - paper_t2) < 1.0

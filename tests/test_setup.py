@@ -14,7 +14,10 @@ def _normalise(spec):
 
 def test_environment_yml_matches_pyproject():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
-    wanted = {_normalise(s) for s in project["dependencies"] + project["optional-dependencies"]["test"]}
+    extras = project["optional-dependencies"]
+    wanted = {_normalise(s) for s in project["dependencies"] + extras["study"] + extras["test"]}
+    # The jax and symbolic extras are parts of the study extra.
+    assert set(extras["jax"]) | set(extras["symbolic"]) <= set(extras["study"])
     conda = set()
     in_pip = in_dependencies = False
     for line in (ROOT / "environment.yml").read_text().splitlines():
@@ -33,7 +36,7 @@ def test_environment_yml_matches_pyproject():
         if name not in ("python", "pip"):
             conda.add((name, version))
     assert conda == wanted
-    assert "-e ." in (ROOT / "environment.yml").read_text().split("pip:")[-1]
+    assert '-e ".[study,test]"' in (ROOT / "environment.yml").read_text().split("pip:")[-1]
 
 
 def test_ci_runs_make_test():

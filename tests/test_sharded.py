@@ -1,4 +1,4 @@
-"""pchip.sharded on two forced CPU devices (a subprocess: the flag precedes JAX)."""
+"""pchip.study.sharded on two forced CPU devices (a subprocess: the flag precedes JAX)."""
 import json
 import os
 import subprocess
@@ -7,7 +7,7 @@ import sys
 
 SCRIPT = """
 import json
-from pchip import sharded
+from pchip.study import sharded
 print(json.dumps(sharded.counts("increasing", 400_000, seed=2, batch=1 << 16)))
 """
 
@@ -24,6 +24,6 @@ def test_two_device_run_matches_the_paper_percentages():
 
 
 def test_single_device_default():
-    from pchip import sharded
+    from pchip.study import sharded
     r = sharded.counts("unordered", 50_000, seed=3, batch=1 << 14)
     assert r["devices"] >= 1 and abs(r["t2_of_t1_t2"] - 96.0) < 1.5

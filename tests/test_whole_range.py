@@ -22,7 +22,7 @@ import strategies
 from pchip import Spline, exact, inverse, paper, solver
 from pchip import jax as pj
 from pchip.backend import NUMPY
-from pchip.sampling import adversarial, sample, whole_range
+from pchip.study.sampling import adversarial, sample, whole_range
 
 #: PCHIP_TEST_BUDGET scales the sample and the example budgets below (1 in
 #: `make test`; the mutation run of the closing note used a smaller one).

@@ -1,6 +1,6 @@
 """One command for every figure and number of the paper: ``python -m pchip reproduce``.
 
-Writes into ``results/`` and ``figures/`` (or the directories given):
+Writes into ``OUT/results/`` and ``OUT/figures/`` (see :mod:`pchip.study.paths`):
 
 * ``section3.json`` -- root selection, robustness (Eq. 26), the hypotheses
   for the discrepancies, the error split, and the timing block;
@@ -15,13 +15,13 @@ of ``section3.json``.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
-from . import camera, experiments, figures, report, timing
+from .. import camera
+from . import camera_figures, experiments, figures, paths, report, timing
+from .publish import write_json, write_text
 
-ROOT = Path(__file__).resolve().parents[1]
+__all__ = ["SCALES", "SEED", "CAMERA_EXAMPLES", "section3", "camera_figures_to", "run", "render_report"]
 
 #: Sample sizes: the paper's scale, and a quick run (< 90 s on 2 cores).
 SCALES = {
@@ -31,20 +31,6 @@ SCALES = {
                   calls=10_000_000, jax_calls=20_000, batch=200_000),
 }
 SEED = 20140513
-
-
-def write_text(path, text):
-    """Write atomically (a temporary file renamed), so nothing is half-written."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
-
-
-def write_json(path, data):
-    write_text(path, json.dumps(data, indent=1) + "\n")
 
 
 def section3(scale, progress=True):
@@ -66,28 +52,32 @@ def section3(scale, progress=True):
             }, splits
 
 
-#: The camera examples drawn by ``reproduce`` (examples/*.json -> figures/camera_*).
+#: The camera examples drawn by ``reproduce`` (pchip/examples/*.json -> figures/camera_*).
 CAMERA_EXAMPLES = {"flythrough": 24, "zoom_1e-16_to_1e26": 12}
 
 
-def camera_figures(figures_dir):
+def camera_figures_to(figures_dir):
     """Plots of the example camera paths and the GIF of the zoom."""
     written = []
     for name, fps in CAMERA_EXAMPLES.items():
-        path = camera.CameraPath(camera.load_keyframes(ROOT / "examples" / f"{name}.json"))
+        path = camera.CameraPath(camera.example_keyframes(name))
         stem = Path(figures_dir) / f"camera_{name}"
-        written += figures.save(camera.plot(path, fps), stem)
-    zoom = camera.CameraPath(camera.load_keyframes(ROOT / "examples" / "zoom_1e-16_to_1e26.json"))
-    written.append(camera.animate(zoom, 12, Path(figures_dir) / "camera_zoom.gif"))
+        written += figures.save(camera_figures.plot(path, fps), stem)
+    zoom = camera.CameraPath(camera.example_keyframes("zoom_1e-16_to_1e26"))
+    written.append(camera_figures.animate(zoom, 12, Path(figures_dir) / "camera_zoom.gif"))
     return written
 
 
-def run(scale="full", results_dir=None, figures_dir=None, progress=True):
-    """Every experiment and figure; returns the paths written."""
-    results_dir = Path(results_dir or ROOT / "results")
-    figures_dir = Path(figures_dir or ROOT / "figures")
+def run(scale="full", out=None, progress=True):
+    """Every experiment and figure under ``out`` (:mod:`pchip.study.paths`); returns the paths written."""
+    if scale not in SCALES:
+        raise ValueError(f"scale must be one of {sorted(SCALES)}, got {scale!r}")
+    out = Path(paths.default_out(scale) if out is None else out)
+    results_dir, figures_dir = paths.results(out), paths.figures(out)
+    for folder in (results_dir, figures_dir):
+        folder.mkdir(parents=True, exist_ok=True)
     written = figures.write_all(figures_dir, progress=progress)
-    written += camera_figures(figures_dir)
+    written += camera_figures_to(figures_dir)
     data, splits = section3(scale, progress=progress)
     written += figures.save(figures.ulp_histogram(splits), figures_dir / "study_ulp_histogram")
     written += figures.save(figures.error_vs_conditioning(splits), figures_dir / "study_error_vs_conditioning")
@@ -96,21 +86,28 @@ def run(scale="full", results_dir=None, figures_dir=None, progress=True):
     data["timing"] = times
     write_json(results_dir / "timing.json", times)
     write_json(results_dir / "section3.json", data)
-    written += [results_dir / "timing.json", results_dir / "section3.json", render_report(results_dir, figures_dir)]
-    return written
+    written += [results_dir / "timing.json", results_dir / "section3.json"]
+    return written + render_report(out)
 
 
-def render_report(results_dir=None, figures_dir=None):
-    """(Re)write REPORT.md from the section3.json already in ``results_dir``."""
-    results_dir = Path(results_dir or ROOT / "results")
-    figures_dir = Path(figures_dir or ROOT / "figures")
+def render_report(out=None):
+    """(Re)write OUT/results/REPORT.md from the section3.json already there, and
+    after a full-scale run the generated block of OUT/README.md where it exists;
+    returns the paths written."""
+    out = Path(paths.DEFAULT_OUT if out is None else out)
+    results_dir, figures_dir = paths.results(out), paths.figures(out)
     source = results_dir / "section3.json"
     if not source.exists():
         raise FileNotFoundError(f"{source} not found: run `python -m pchip reproduce` first")
-    data = json.loads(source.read_text())
+    try:
+        data = json.loads(source.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError):
+        raise ValueError(f"{source} is not valid JSON: rerun `python -m pchip reproduce`") from None
     path = results_dir / "REPORT.md"
     write_text(path, report.render(data, figures.zoom_thresholds(), figures_dir, results_dir))
-    readme = ROOT / "README.md"
-    if data.get("scale") == "full" and results_dir == ROOT / "results" and readme.exists():
+    written = [path]
+    readme = paths.readme(out)
+    if data.get("scale") == "full" and readme.exists():
         write_text(readme, report.replace_block(readme.read_text(), "results", report.readme_summary(data)))
-    return path
+        written.append(readme)
+    return written

@@ -2,7 +2,7 @@
 
 The paper does not say how it drew its "randomized values".  These two
 distributions reproduce its root-selection percentages (see
-:func:`pchip.experiments.root_selection` and ``results/REPORT.md``):
+:func:`pchip.study.experiments.root_selection` and ``results/REPORT.md``):
 
 * ``"unordered"``: x0..x3 independent U(0, 1), t0 ~ U(0, 1).
   Gives t1 / t2 / t3 = 3.9 / 96.0 / 0.07 % (paper: 4 / 96 / ~0.1).
@@ -19,6 +19,9 @@ checked beyond random data.
 from __future__ import annotations
 
 import numpy as np
+
+__all__ = ["DISTRIBUTIONS", "SAMPLERS", "sample", "sample_rand15", "sample_rand15_open", "adversarial",
+           "whole_range"]
 
 DISTRIBUTIONS = ("unordered", "increasing", "sorted")
 

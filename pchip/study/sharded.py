@@ -1,6 +1,6 @@
 """Billion-sample runs of Section III, sharded over every local JAX device.
 
-The NumPy experiments (:mod:`pchip.experiments`) run in chunks on one CPU.
+The NumPy experiments (:mod:`pchip.study.experiments`) run in chunks on one CPU.
 Here the same computations (the paper mirror traced with ``jax.numpy``) run
 under ``jax.shard_map`` on a one-dimensional mesh of all local devices: each
 device draws its own inputs from ``jax.random`` (its key folded with the
@@ -11,7 +11,7 @@ made with ``XLA_FLAGS=--xla_force_host_platform_device_count=N`` set before
 JAX is imported.
 
 The draws differ from NumPy's generator, so counts agree with
-:mod:`pchip.experiments` statistically, not bit for bit.
+:mod:`pchip.study.experiments` statistically, not bit for bit.
 """
 from __future__ import annotations
 
@@ -19,13 +19,15 @@ import functools
 
 import numpy as np
 
-from . import jax as pj  # enables float64 first
-from . import paper
+from .. import jax as pj  # enables float64 first
+from .. import paper
 from .experiments import THRESHOLDS
 
 import jax  # noqa: E402
 import jax.numpy as jnp  # noqa: E402
 from jax.sharding import Mesh, PartitionSpec as P  # noqa: E402
+
+__all__ = ["counts"]
 
 _CODES = (paper.ROOT_NONE, paper.ROOT_POLY2, paper.ROOT_T1, paper.ROOT_T2, paper.ROOT_T3)
 
@@ -43,13 +45,13 @@ def _draw(key, distribution, n):
 def _batch_counts(key, distribution, batch):
     """Root codes and robustness counts (int64 vector) for one batch."""
     x, t0 = _draw(key, distribution, batch)
-    y = paper._pchip(x[0], x[1], x[2], x[3], t0, xp=jnp)
+    y = paper.pchip.kernel(pj.BACKEND, x[0], x[1], x[2], x[3], t0)
     code = pj.paper_poly3_code(x[0], x[1], x[2], x[3], y)
     roots = jnp.stack([jnp.sum(code == c) for c in _CODES])
     limits = jnp.asarray([float(t) for t in THRESHOLDS])
     rows = []
     for solver in (pj.paper_poly3, jax.vmap(pj.paper_newton),
-                   lambda *a: pj._inverse(*a, "fast")):
+                   lambda *a: pj.inverse_kernel(*a, "fast")):
         eps = jnp.abs(solver(x[0], x[1], x[2], x[3], y) - t0)
         rows.append(jnp.sum(eps[:, None] > limits[None, :], axis=0))
     return jnp.concatenate([roots] + rows).astype(jnp.int64)
@@ -65,7 +67,7 @@ def counts(distribution, samples, seed=0, batch=1 << 18, devices=None):
     """Root-selection and robustness counts over ``samples`` cases on all devices.
 
     ``samples`` is rounded up to a whole number of batches per device.
-    Returns a dict like :func:`pchip.experiments.root_selection` (percentages)
+    Returns a dict like :func:`pchip.study.experiments.root_selection` (percentages)
     plus the robustness counts of the analytic, Newton and fast methods.
     """
     devices = list(jax.local_devices()) if devices is None else list(devices)

@@ -6,15 +6,20 @@
 * :func:`error_split` -- beyond the paper: eps split into the forward
   rounding of y and the solver's own error, against the exact inverse.
 
-Timing lives in :mod:`pchip.timing` (it needs JAX).  Each function returns
+Timing lives in :mod:`pchip.study.timing` (it needs JAX).  Each function returns
 plain dicts of numbers (JSON-ready); percentages are 0-100.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from . import paper
+from .. import paper
+from ..backend import NUMPY
 from .sampling import sample
+
+__all__ = ["CHUNK", "THRESHOLDS", "PAPER_ROBUSTNESS", "PAPER_ROOT_SELECTION", "DTYPES", "HYPOTHESES",
+           "SPLIT_METHODS", "QUANTILES", "root_selection", "robustness", "hypotheses", "ulp_condition",
+           "error_split"]
 
 #: Chunk size for the large runs (bounded memory; results do not depend on
 #: the machine, only on the seed and this constant).
@@ -91,7 +96,7 @@ DTYPES = {"float64": np.float64, "longdouble": np.longdouble, "float32": np.floa
 
 def _newton_residual_stop(x, y, delta=1e-9, max_iter=paper.NEWTON_MAX_ITER):
     """Hypothesis: Newton stopped when |f(t_n)| < delta instead of |t_{n+1} - t_n| < delta."""
-    m1, m2 = paper.tangents(*x)
+    m1, m2 = paper.tangents.kernel(NUMPY, *x)
     t = np.full_like(y, 0.5)
     active = np.ones(np.shape(y), dtype=bool)
     for _ in range(max_iter):
@@ -99,19 +104,19 @@ def _newton_residual_stop(x, y, delta=1e-9, max_iter=paper.NEWTON_MAX_ITER):
         active &= ~(np.abs(f) < delta)
         if not active.any():
             break
-        t_new, flat = paper.newton_step(x[1], x[2], m1, m2, y, t)
+        t_new, flat = paper.newton_step.kernel(NUMPY, x[1], x[2], m1, m2, y, t)
         t = np.where(active, t_new, t)
         active &= ~flat
     return np.clip(t, 0.0, 1.0)
 
 
 def _methods(dtype):
-    from .solver import inverse
+    from ..solver import inverse
     methods = {
-        "analytic": lambda x, y: paper._inv_pchip_poly3(*x, y),
-        "newton": lambda x, y: paper._inv_pchip_newton(*x, y, delta=1e-9),
-        "newton_delta_1e-8": lambda x, y: paper._inv_pchip_newton(*x, y, delta=1e-8),
-        "newton_delta_1e-10": lambda x, y: paper._inv_pchip_newton(*x, y, delta=1e-10),
+        "analytic": lambda x, y: paper.inv_pchip_poly3.kernel(NUMPY, *x, y),
+        "newton": lambda x, y: paper.inv_pchip_newton.kernel(NUMPY, *x, y, delta=1e-9),
+        "newton_delta_1e-8": lambda x, y: paper.inv_pchip_newton.kernel(NUMPY, *x, y, delta=1e-8),
+        "newton_delta_1e-10": lambda x, y: paper.inv_pchip_newton.kernel(NUMPY, *x, y, delta=1e-10),
     }
     if dtype == "float64":
         methods["fast"] = lambda x, y: inverse(*x, y, method="fast")
@@ -123,7 +128,7 @@ def robustness(distribution, samples, seed=0, inputs="uniform", dtype="float64",
                methods=None, newton_residual=False, progress=False):
     """Eq. (26): counts of eps = |t - t0| above each threshold, per method.
 
-    ``inputs`` picks the sampler (:data:`pchip.sampling.SAMPLERS`: NumPy
+    ``inputs`` picks the sampler (:data:`pchip.study.sampling.SAMPLERS`: NumPy
     uniforms, or 15-bit rand()/RAND_MAX); ``dtype`` the arithmetic of both
     the forward PCHIP and the paper's solvers ("longdouble" is x87 80-bit on
     x86-64 Linux).  Cases with x1 == x2 (t = 0.5 by design, which the paper
@@ -148,7 +153,7 @@ def robustness(distribution, samples, seed=0, inputs="uniform", dtype="float64",
             x, t0 = x.astype(DTYPES[dtype]), t0.astype(DTYPES[dtype])
             keep = x[1] != x[2]
             flat += int((~keep).sum())
-            y = paper._pchip(*x, t0)
+            y = paper.pchip.kernel(NUMPY, *x, t0)
             for m in chosen:
                 eps_all = np.abs(table[m](x, y) - t0).astype(np.float64)
                 eps = eps_all[keep]
@@ -157,7 +162,7 @@ def robustness(distribution, samples, seed=0, inputs="uniform", dtype="float64",
                     counts[m][key] += int(c)
                 if m == "newton":
                     bad = keep & (eps_all > 1e-9)
-                    m1, m2 = paper.tangents(*x)
+                    m1, m2 = paper.tangents.kernel(NUMPY, *x)
                     at0, at1 = bad & (t0 == 0), bad & (t0 == 1)
                     tail["cases"] += int(bad.sum())
                     tail["t0_at_end"] += int(at0.sum() + at1.sum())
@@ -215,8 +220,8 @@ def _summary(values, in_ulps=True):
 
 def ulp_condition(x, t_exact):
     """How many ulps of t one ulp of y moves the root: spacing(y) / (P'(t) spacing(t))."""
-    from .hermite import hermite_derivative
-    m1, m2 = paper.tangents(*x)
+    from ..hermite import hermite_derivative
+    m1, m2 = paper.tangents.kernel(NUMPY, *x)
     y = paper.hermite(x[1], x[2], m1, m2, t_exact)
     slope = np.abs(hermite_derivative(x[1], x[2], m1, m2, t_exact))
     with np.errstate(all="ignore"):
@@ -232,7 +237,7 @@ def error_split(distribution, samples, seed=0, progress=False):
     or t* within 0.01 of an end.  Returns the summaries and the raw arrays
     (for the study's figures) under ``"arrays"``.
     """
-    from . import reference
+    from .. import reference
     rng = np.random.default_rng(seed)
     x, t0 = sample(distribution, samples, rng)
     y = paper.pchip(*x, t0)
@@ -245,9 +250,9 @@ def error_split(distribution, samples, seed=0, progress=False):
     for i in iterator:
         exact[i] = reference.inverse_exact(x[0, i], x[1, i], x[2, i], x[3, i], y[i])
     t_exact = np.array([float(v) for v in exact])
-    forward = np.array([float(abs(v - reference._mpf(a))) for v, a in zip(exact, t0)])
-    m1, m2 = paper.tangents(*x)
-    A = paper._cubic_coefficients(*x, y)[0]
+    forward = np.array([float(abs(v - reference.as_mpf(a))) for v, a in zip(exact, t0)])
+    m1, m2 = paper.tangents.kernel(NUMPY, *x)
+    A = paper.cubic_coefficients.kernel(NUMPY, *x, y)[0]
     flat_end = (m1 == 0) | (m2 == 0)
     near_quadratic = np.abs(A) < 1e-3 * np.abs(x[2] - x[1])
     near_end = (t_exact < 0.01) | (t_exact > 0.99)

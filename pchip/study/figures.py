@@ -19,8 +19,7 @@ each claim on the plotted data).  Every function returns ``(fig, data)``.
 """
 from __future__ import annotations
 
-import os
-import tempfile
+from importlib import resources
 from pathlib import Path
 
 import matplotlib
@@ -29,9 +28,16 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .spline import Spline  # noqa: E402
+from ..hermite import hermite, hermite_derivative  # noqa: E402
+from ..spline import Spline  # noqa: E402
+from .publish import replacing  # noqa: E402
 
-STYLE = Path(__file__).with_name("pchip.mplstyle")
+__all__ = ["STYLE", "COLOURS", "FIGURES", "BREAKPOINTS", "excursion", "path_figure", "zoom_thresholds",
+           "fig4", "fig5", "fig6", "save", "write_all", "ulp_histogram", "error_vs_conditioning",
+           "ULP_FLOOR", "METHOD_LABELS", "METHOD_STYLES"]
+
+#: The figures' matplotlib style (package data).
+STYLE = str(resources.files(__package__) / "pchip.mplstyle")
 RULES = (("regular", "Regular"), ("harmonic", "Harmonic"), ("monotone", "Harmonic and monotonic"))
 COLOURS = ("#1f5fa8", "#c0392b")
 SAMPLES_PER_SEGMENT = 200
@@ -99,7 +105,6 @@ def path_figure(number):
 
 
 def _regular_curve(base, ends, scale, n_keys=6):
-    from .hermite import hermite, hermite_derivative
     v = base ** np.arange(float(n_keys))
     d = np.diff(v)
     m = np.empty(n_keys)
@@ -246,14 +251,13 @@ def save(fig, stem):
     meta = {"png": {"Software": None}, "pdf": {"CreationDate": None, "ModDate": None, "Producer": None,
                                                 "Creator": None}}
     written = []
-    for ext in ("png", "pdf"):
-        fd, tmp = tempfile.mkstemp(suffix="." + ext, dir=stem.parent)
-        os.close(fd)
-        with plt.style.context(STYLE):
-            fig.savefig(tmp, format=ext, metadata=meta[ext])
-        os.replace(tmp, stem.with_suffix("." + ext))
-        written.append(stem.with_suffix("." + ext))
-    plt.close(fig)
+    try:
+        for ext in ("png", "pdf"):
+            with replacing(stem.with_suffix("." + ext), suffix="." + ext) as tmp, plt.style.context(STYLE):
+                fig.savefig(tmp, format=ext, metadata=meta[ext])
+            written.append(stem.with_suffix("." + ext))
+    finally:
+        plt.close(fig)
     return written
 
 

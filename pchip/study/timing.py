@@ -4,7 +4,7 @@ The paper timed a billion calls cycling over one thousand random parameter
 sets, one call at a time in C++.  Two ways to redo that here:
 
 * :func:`compiled_listing` compiles the paper's own C++ listings
-  (``pchip/csrc/paper_listing.cpp``: Figs. 7-11 verbatim, b1 restored, and
+  (``pchip/study/csrc/paper_listing.cpp``: Figs. 7-11 verbatim, b1 restored, and
   Newton's method of Eqs. 10-11) with the system C++ compiler at ``-O2`` for
   the baseline x86-64 target (no FMA), and times the loop in C++.  This is
   the paper's set-up and gives the headline numbers.
@@ -26,23 +26,29 @@ import shutil
 import subprocess
 import tempfile
 import time
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
-from . import paper
+from .. import paper
 from .sampling import sample
+
+__all__ = ["PARAMETER_SETS", "LISTING", "parameters", "compiler", "build_listing", "run_listing",
+           "compiled_listing", "median_seconds", "scalar_solvers", "scalar_loop", "batched", "timing"]
 
 PARAMETER_SETS = 1000
 
 
-def _parameters(seed=0, n=PARAMETER_SETS, distribution="unordered"):
+def parameters(seed=0, n=PARAMETER_SETS, distribution="unordered"):
+    """The timed parameter sets: rows (x0, x1, x2, x3, y) of random segments."""
     x, t0 = sample(distribution, n, np.random.default_rng(seed))
     y = paper.pchip(*x, t0)
     return np.stack([x[0], x[1], x[2], x[3], y], axis=1)
 
 
-LISTING = Path(__file__).with_name("csrc") / "paper_listing.cpp"
+#: The paper's C++ listings (package data).
+LISTING = resources.files(__package__) / "csrc" / "paper_listing.cpp"
 
 
 def compiler():
@@ -59,7 +65,9 @@ def build_listing(directory):
     if cxx is None:
         raise RuntimeError("no C++ compiler found (set CXX): the compiled timing needs one")
     exe = Path(directory) / "paper_listing"
-    subprocess.run([cxx, "-O2", "-std=c++11", "-o", str(exe), str(LISTING)], check=True,
+    source = Path(directory) / "paper_listing.cpp"
+    source.write_text(LISTING.read_text())
+    subprocess.run([cxx, "-O2", "-std=c++11", "-o", str(exe), str(source)], check=True,
                    capture_output=True, text=True)
     return exe
 
@@ -82,7 +90,7 @@ def compiled_listing(calls, seed=0):
     """
     if compiler() is None:
         return None
-    params = _parameters(seed)
+    params = parameters(seed)
     with tempfile.TemporaryDirectory() as tmp:
         exe = build_listing(tmp)
         newton_ns, analytic_ns, _ = run_listing(exe, "time", params, calls)
@@ -103,12 +111,12 @@ def median_seconds(call, repeats):
 
 def scalar_solvers():
     """The JAX scalar solvers timed: the paper's two and the project's two."""
-    from . import jax as pj
+    from .. import jax as pj
     return {
         "newton": pj.paper_newton,
         "analytic": pj.paper_poly3,
-        "fast": lambda *a: pj._inverse(*a, "fast"),
-        "accurate": lambda *a: pj._inverse(*a, "accurate"),
+        "fast": lambda *a: pj.inverse_kernel(*a, "fast"),
+        "accurate": lambda *a: pj.inverse_kernel(*a, "accurate"),
     }
 
 
@@ -118,7 +126,7 @@ def scalar_loop(solver, calls, seed=0, repeats=3):
     import jax.numpy as jnp
     from jax import lax
 
-    params = jnp.asarray(_parameters(seed))
+    params = jnp.asarray(parameters(seed))
     n_params = params.shape[0]
 
     @jax.jit
@@ -141,7 +149,7 @@ def batched(solver, size, seed=0, repeats=5, backend="numpy"):
         import jax
         import jax.numpy as jnp
 
-        from .jax import COMPILER_OPTIONS   # the same compilation for every solver timed
+        from ..jax import COMPILER_OPTIONS   # the same compilation for every solver timed
         args = tuple(jnp.asarray(a) for a in args)
         fn = jax.jit(jax.vmap(solver), compiler_options=COMPILER_OPTIONS)
         call = lambda: fn(*args).block_until_ready()  # noqa: E731
@@ -156,7 +164,7 @@ def timing(calls, jax_calls, batch=1_000_000, seed=0, progress=False):
     ``calls`` compiled C++ calls per method (the paper's 1e9 in the full run);
     ``jax_calls`` per method for the JAX scalar loops.
     """
-    from . import solver as inv
+    from .. import solver as inv
     compiled = compiled_listing(calls, seed)
     solvers = scalar_solvers()
     names = list(solvers)

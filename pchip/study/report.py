@@ -1,7 +1,7 @@
 """results/REPORT.md: the paper's Section III and figures beside ours.
 
 Rendered from the numbers of one ``reproduce`` run; every number in the
-report comes from ``section3.json`` or from :func:`pchip.figures.zoom_thresholds`,
+report comes from ``section3.json`` or from :func:`pchip.study.figures.zoom_thresholds`,
 and each verdict is computed from them by the rules stated in the report.
 """
 from __future__ import annotations
@@ -10,6 +10,8 @@ import math
 import os
 
 from .experiments import THRESHOLDS
+
+__all__ = ["POISSON_SIGMAS", "consistent", "render", "readme_summary", "replace_block"]
 
 POISSON_SIGMAS = 3.0
 
@@ -54,7 +56,7 @@ def _root_section(rs):
         "",
         "Eq. (26) with random inputs; which of Poly3's roots answers, as a percentage of the cases "
         "that Poly3 solved itself (Poly2 and 'none' as percentages of all cases). Distributions "
-        "(`pchip.sampling`): *unordered* = x0..x3 i.i.d. U(0, 1); *increasing* = partial sums of "
+        "(`pchip.study.sampling`): *unordered* = x0..x3 i.i.d. U(0, 1); *increasing* = partial sums of "
         "four U(0, 1) steps; t0 ~ U(0, 1).",
         "",
         "Normalisation: the paper's t1 and t2 add up to exactly 100 % (4 + 96, 44 + 56) while t3 is "
@@ -241,7 +243,7 @@ def _zoom_section(zoom):
         "",
         "The paper says 3.146 was the largest base with three decimals for which the regular cubic Hermite "
         "through six breakpoints b^x did not cause a singularity. We computed, by bisection on b in steps "
-        "of 0.001 (`pchip.figures.zoom_thresholds`), the largest safe base under each combination of a "
+        "of 0.001 (`pchip.study.figures.zoom_thresholds`), the largest safe base under each combination of a "
         "tangent rule, an end condition and a meaning of 'singularity':",
         "",
         _table(["tangents", "end condition", "singularity means", "largest safe base"], rows),

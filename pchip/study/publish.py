@@ -1,0 +1,78 @@
+"""Writing output files atomically: each file the study and the command line write goes through here.
+
+A file is written to a temporary file in the target's own folder and renamed
+over the target only when it is complete, so a reader never sees half a
+file.  On any failure, Ctrl-C included, the temporary file is removed and the
+target is left as it was.  The result has the permissions ``open()`` would
+give it (0666 less the umask, where ``tempfile.mkstemp`` alone gives 0600),
+and a target that is a symbolic link is written through: the file the link
+points to is replaced, the link stays.
+"""
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import tempfile
+from pathlib import Path
+
+__all__ = ["replacing", "write_text", "write_bytes", "write_json", "check_writable"]
+
+
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _target(path):
+    """The file a write to ``path`` replaces; OSError naming the problem."""
+    path = Path(path)
+    target = Path(os.path.realpath(path))
+    if target.is_dir():
+        raise IsADirectoryError(f"cannot write {path}: it is a directory")
+    if not target.parent.is_dir():
+        raise FileNotFoundError(f"cannot write {path}: no such directory {target.parent}")
+    return target
+
+
+@contextlib.contextmanager
+def replacing(path, suffix=".tmp"):
+    """Yield a temporary path beside ``path``; it replaces ``path`` when the block ends normally.
+
+    ``suffix`` is the temporary file's extension (matplotlib and Pillow pick
+    the format from it).
+    """
+    target = _target(path)
+    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=suffix)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def write_bytes(path, data):
+    """Write ``data`` (bytes) to ``path`` atomically; returns ``Path(path)``."""
+    with replacing(path) as tmp:
+        tmp.write_bytes(data)
+    return Path(path)
+
+
+def write_text(path, text):
+    """Write ``text`` (UTF-8) to ``path`` atomically; returns ``Path(path)``."""
+    return write_bytes(path, text.encode("utf-8"))
+
+
+def write_json(path, data):
+    """Write ``data`` as indented JSON (one trailing newline) atomically."""
+    return write_text(path, json.dumps(data, indent=1) + "\n")
+
+
+def check_writable(path):
+    """Raise OSError (naming the problem) unless ``path`` could be written."""
+    _target(path)

@@ -1,0 +1,180 @@
+"""The architecture, checked: one-way imports, real privacy, a light core, __all__ everywhere.
+
+The layers (README, "Layout"): the library ``pchip`` (what users import) ->
+the camera application ``pchip.camera`` -> the study ``pchip.study`` -> the
+command line ``pchip.cli``.  Imports go down the layers only, function-level
+imports included, and no module reaches into another's private names.
+"""
+import ast
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "pchip"
+
+#: Layer of each module (lower imports nothing higher).
+LAYERS = {"library": 0, "camera": 1, "study": 2, "cli": 3}
+
+
+def module_name(path):
+    parts = path.relative_to(ROOT).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+MODULES = {module_name(p): p for p in sorted(PACKAGE.rglob("*.py"))}
+
+
+def layer(module):
+    if module.startswith("pchip.study"):
+        return LAYERS["study"]
+    if module in ("pchip.cli", "pchip.__main__"):
+        return LAYERS["cli"]
+    if module == "pchip.camera":
+        return LAYERS["camera"]
+    return LAYERS["library"]
+
+
+def imported_modules(module, path):
+    """Every pchip module that ``module`` imports, anywhere in its code."""
+    tree = ast.parse(path.read_text())
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.startswith("pchip")}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[:len(base) - node.level + 1]
+                source = ".".join(base + ([node.module] if node.module else []))
+            else:
+                source = node.module or ""
+            if not source.startswith("pchip"):
+                continue
+            for alias in node.names:       # "from . import x" imports the module pchip.x
+                candidate = f"{source}.{alias.name}"
+                found.add(candidate if candidate in MODULES else source)
+    return found - {module}
+
+
+GRAPH = {m: imported_modules(m, p) for m, p in MODULES.items()}
+
+
+def test_every_import_goes_down_the_layers():
+    for module, targets in GRAPH.items():
+        for target in targets:
+            if target == "pchip":        # the package itself: its __init__ is library code
+                continue
+            assert layer(target) <= layer(module), f"{module} imports {target} (a higher layer)"
+    # The package's __init__ loads the library only.
+    assert all(layer(t) == 0 for t in GRAPH["pchip"]), GRAPH["pchip"]
+
+
+def test_no_import_cycles():
+    state = {}
+
+    def visit(m, stack):
+        state[m] = "open"
+        for t in sorted(GRAPH.get(m, ())):
+            if t == "pchip" and m != "pchip":
+                t = "pchip"
+            if state.get(t) == "open":
+                cycle = stack[stack.index(t):] + [t]
+                pytest.fail("import cycle: " + " -> ".join(cycle))
+            if t not in state:
+                visit(t, stack + [t])
+        state[m] = "done"
+
+    for m in GRAPH:
+        if m not in state:
+            visit(m, [m])
+
+
+def code_sources():
+    """(name, source) of every module, benchmark and notebook code cell."""
+    for module, path in MODULES.items():
+        yield module, path.read_text()
+    for path in sorted((ROOT / "benchmarks").glob("*.py")):
+        yield str(path.relative_to(ROOT)), path.read_text()
+    for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        cells = json.loads(path.read_text())["cells"]
+        code = "\n".join("".join(c["source"]) for c in cells if c["cell_type"] == "code")
+        yield str(path.relative_to(ROOT)), "\n".join(
+            line for line in code.splitlines() if not line.lstrip().startswith(("%", "!")))
+
+
+def private(name):
+    return name.startswith("_") and not (name.startswith("__") and name.endswith("__"))
+
+
+@pytest.mark.parametrize("name,source", list(code_sources()), ids=lambda v: v if "\n" not in v else "")
+def test_no_private_name_crosses_a_module_line(name, source):
+    tree = ast.parse(source)
+    module_aliases = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            bad = [a.name for a in node.names if private(a.name)]
+            assert not bad, f"{name} imports private {bad} from {node.module}"
+            source_module = node.module or ""
+            if node.level or source_module.startswith("pchip"):
+                module_aliases |= {a.asname or a.name for a in node.names}
+        elif isinstance(node, ast.Import):
+            module_aliases |= {(a.asname or a.name).split(".")[0] for a in node.names
+                               if a.name.startswith("pchip")}
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.Attribute) and private(node.attr)
+                and isinstance(node.value, ast.Name) and node.value.id in module_aliases):
+            pytest.fail(f"{name} uses {node.value.id}.{node.attr}")
+
+
+@pytest.mark.parametrize("module", [m for m in MODULES if not private(m.rpartition(".")[2])
+                                    and m not in ("pchip.__main__",)])
+def test_public_modules_declare_all(module):
+    tree = ast.parse(MODULES[module].read_text())
+    names = [n for n in tree.body if isinstance(n, ast.Assign)
+             and any(isinstance(t, ast.Name) and t.id == "__all__" for t in n.targets)]
+    if module == "pchip.study":          # a package of modules, nothing to export
+        return
+    assert names, f"{module} has no __all__"
+    exported = ast.literal_eval(names[0].value)
+    defined = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Assign):
+            defined |= {t.id for t in node.targets if isinstance(t, ast.Name)}
+            defined |= {e.id for t in node.targets if isinstance(t, ast.Tuple) for e in t.elts
+                        if isinstance(e, ast.Name)}
+        elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+            defined.add(node.target.id)
+        elif isinstance(node, ast.ImportFrom):
+            defined |= {a.asname or a.name for a in node.names}
+    missing = [n for n in exported if n not in defined]
+    assert not missing, f"{module}.__all__ names undefined {missing}"
+
+
+def test_only_the_cli_talks_to_the_user():
+    for module, path in MODULES.items():
+        if module in ("pchip.cli", "pchip.__main__"):
+            continue
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
+                assert node.func.id not in ("print", "exit", "input"), f"{module} calls {node.func.id}"
+            if isinstance(node, (ast.Import, ast.ImportFrom)):
+                names = [a.name for a in node.names] + [getattr(node, "module", None) or ""]
+                assert "argparse" not in names, f"{module} imports argparse"
+
+
+def test_the_library_core_needs_numpy_only():
+    code = ("import sys\n"
+            "import pchip, pchip.solver, pchip.spline, pchip.paper, pchip.hermite, pchip.exact, "
+            "pchip.piecewise, pchip.backend, pchip.validation, pchip.doubledouble, pchip.reference, "
+            "pchip.camera\n"
+            "pchip.inverse(0.0, 1.0, 2.0, 3.0, 1.5); pchip.Spline([0.0, 1.0, 3.0]).inverse(2.0)\n"
+            "print(','.join(m for m in ('jax', 'matplotlib', 'sympy', 'tqdm', 'scipy') if m in sys.modules))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "", f"importing the library loaded {out.stdout.strip()}"
