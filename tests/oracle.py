@@ -60,7 +60,7 @@ __all__ = [
     "is_correctly_rounded", "is_correctly_rounded_hermite",
     "within_ulps", "within_ulps_hermite",
     "ulp_distance", "ulp_distance_hermite",
-    "convention", "hermite_is_monotone", "root_bracket",
+    "convention", "hermite_is_monotone", "root_bracket", "is_tie",
     "float_to_bits", "bits_to_float",
 ]
 
@@ -377,6 +377,12 @@ def root_bracket(x0, x1, x2, x3, y):
     if convention(x1, x2, y, x0, x3) is not None:
         raise ValueError("a convention applies: t* is not in (0, 1)")
     return _bracket(_pchip_segment(x0, x1, x2, x3, y))
+
+
+def is_tie(x0, x1, x2, x3, y):
+    """True when t* is exactly the midpoint of two adjacent doubles (y inside the segment)."""
+    a, b = root_bracket(x0, x1, x2, x3, y)
+    return a != b and _pchip_segment(x0, x1, x2, x3, y).sign_dyadic(*_midpoint(a, b)) == 0
 
 
 def expected(x0, x1, x2, x3, y):

@@ -6,7 +6,7 @@ double nearest the exact root (ties to even); ``fast`` must be within 8 ulps
 of it, in [0, 1] and never NaN.  The inputs span every finite double:
 log-uniform magnitudes of both signs, sorted and unsorted keys, far-apart
 neighbours, y within a few ulps of a key or at a log-uniform fraction of
-the span, subnormals (``pchip.sampling.whole_range`` and
+the span, subnormals (``pchip.study.sampling.whole_range`` and
 ``tests/strategies.py``).
 """
 import math
@@ -352,3 +352,78 @@ def test_hermite_fast_near_the_middle():
     bad = [c for c, ti in zip(np.vstack([x1, x2, m1, m2, y]).T.tolist(), t.tolist())
            if not oracle.within_ulps_hermite(*c, ti, 8)]
     assert not bad, bad[:3]
+
+
+def _curved_near_ties(rng, n=40):
+    """Curved segments with y = P(m) rounded, m a midpoint between doubles next
+    to the root of P = 0: keys -2^k, 2^k (the root near t = 1/2, where
+    |P(m)| ~ 2^(k-53) and so ulp(y) ~ 2^-53 ulps of t times P'), so that the
+    exact root of y lies within about 2^-54 ulps of m."""
+    from fractions import Fraction
+    for _ in range(n):
+        k = int(rng.integers(-400, 400))
+        x1, x2 = -(2.0 ** k), 2.0 ** k
+        x0 = x1 - math.ldexp(rng.uniform(0.2, 5.0), k)
+        x3 = x2 + math.ldexp(rng.uniform(0.2, 5.0), k)
+        F = [Fraction(v) for v in (x0, x1, x2, x3)]
+        d0, d1, d2 = F[1] - F[0], F[2] - F[1], F[3] - F[2]
+        m1, m2 = 2 * d0 * d1 / (d0 + d1), 2 * d1 * d2 / (d1 + d2)
+        A, B = m1 + m2 - 2 * d1, 3 * d1 - 2 * m1 - m2
+
+        def P(t):
+            return F[1] + t * (m1 + t * (B + t * A))
+
+        lo, hi = 0.0, 1.0                 # bisect P = 0 on the doubles
+        while math.nextafter(lo, 2.0) < hi:
+            mid = 0.5 * (lo + hi)
+            mid = mid if lo < mid < hi else math.nextafter(lo, 2.0)
+            lo, hi = (mid, hi) if P(Fraction(mid)) < 0 else (lo, mid)
+        for shift in range(-3, 4):
+            a = lo
+            for _ in range(abs(shift)):
+                a = math.nextafter(a, 2.0 if shift > 0 else -1.0)
+            midpoint = (Fraction(a) + Fraction(math.nextafter(a, 2.0))) / 2
+            yield (x0, x1, x2, x3, float(P(midpoint)))
+
+
+def _ties_and_near_ties():
+    """Segments whose exact root is a midpoint between two doubles, or within
+    j 2^-53 ulps of one: linear keys -2^k, 2^k (neighbours at +-3 2^k) give
+    t* = 1/2 + y / 2^(k+1), so y = j 2^(k-53) (j odd, y > 0) or j 2^(k-54)
+    (y < 0) is an exact tie, and the doubles next to y near-ties on either
+    side of the midpoint; then :func:`_curved_near_ties`."""
+    for k in (60, 200, -300):
+        keys = [-3.0 * 2.0 ** k, -(2.0 ** k), 2.0 ** k, 3.0 * 2.0 ** k]
+        for j in (1, 3, -1, -3, 12345, -777777, 2 ** 40 + 1):
+            tie = math.ldexp(j, k - 53) if j > 0 else math.ldexp(j, k - 54)
+            for y in (tie, math.nextafter(tie, math.inf), math.nextafter(tie, -math.inf)):
+                yield (*keys, y)
+                yield (*(-v for v in reversed(keys)), -y)
+    yield from _curved_near_ties(np.random.default_rng(31))
+
+
+@pytest.mark.parametrize("method_backend", ["numpy", "scalar", "jax"])
+def test_ties_and_near_ties_are_rounded_exactly(method_backend):
+    # The certificate must leave every such case to the exact fallback (the
+    # double-double Newton step can land on either neighbour there), and the
+    # fallback rounds ties to even.
+    cases = np.array(list(_ties_and_near_ties())).T
+    if method_backend == "numpy":
+        got = inverse(*cases)
+    elif method_backend == "scalar":
+        got = np.array([inverse(*c) for c in cases.T.tolist()])
+    else:
+        got = np.asarray(pj.inverse(*cases))
+    wrong = [(c, t) for c, t in zip(cases.T.tolist(), got.tolist()) if not oracle.is_correctly_rounded(*c, t)]
+    assert not wrong, wrong[:3]
+    assert sum(oracle.is_tie(*c) for c in cases.T.tolist()) == 21    # exact ties (the mirrored y > 0 lands on doubles)
+
+
+def test_the_certificate_leaves_near_ties_to_the_fallback(monkeypatch):
+    # Within about 2^-54 ulps of a midpoint no double-double residual can
+    # decide the rounding: a certificate that decides one there has lost its
+    # error bound.
+    calls = _count_fallbacks(monkeypatch)
+    cases = np.array(list(_curved_near_ties(np.random.default_rng(32)))).T
+    inverse(*cases)
+    assert sum(calls) == cases.shape[1]
