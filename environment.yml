@@ -13,6 +13,7 @@ dependencies:
   - sympy>=1.12,<2
   - matplotlib==3.11.2
   - tqdm>=4.60
+  - gmpy2>=2.1,<3
   # test extra
   - pytest>=8
   - hypothesis>=6.100

@@ -121,7 +121,7 @@ def cx_power(be, bx, by, e):
     """Fig. 7, CX_Power: the principal value of b^e by polar form."""
     xp = be.xp
     L1 = xp.sqrt(bx * bx + by * by)
-    L2 = L1 ** e
+    L2 = xp.power(L1, e)
     A2 = e * xp.arctan2(by, bx)
     return L2 * xp.cos(A2), L2 * xp.sin(A2)
 

@@ -17,13 +17,40 @@ def test_robustness_counts_are_nested_and_complete():
     assert r["accurate"]["1e-9"] == 0 and r["fast"]["1e-9"] == 0
 
 
-def test_robustness_is_deterministic_and_chunk_independent(monkeypatch):
-    a = experiments.robustness("increasing", 5000, seed=4, methods=("analytic",))
-    monkeypatch.setattr(experiments, "CHUNK", 1000)
-    b = experiments.robustness("increasing", 5000, seed=4, methods=("analytic",))
-    # the sampler draws chunk by chunk, so only the totals per seed and chunk are fixed
-    assert a["samples"] == b["samples"] == 5000
-    assert experiments.robustness("increasing", 5000, seed=4, methods=("analytic",)) == b
+@pytest.mark.parametrize("inputs", ["uniform", "rand15"])
+def test_results_depend_on_the_seed_and_size_only(monkeypatch, inputs):
+    # Blocks of 1000 inputs; chunks of 1, 3 and 100 blocks (the last one
+    # covering the whole sample) must give the same counts.
+    monkeypatch.setattr(experiments, "BLOCK", 1000)
+    runs = []
+    for chunk in (1000, 3000, 100_000):
+        monkeypatch.setattr(experiments, "CHUNK", chunk)
+        runs.append(experiments.robustness("increasing", 7500, seed=4, inputs=inputs,
+                                           methods=("analytic", "newton")))
+        runs.append(experiments.root_selection("unordered", 7500, seed=4))
+    assert runs[0] == runs[2] == runs[4] and runs[1] == runs[3] == runs[5]
+    assert runs[0]["samples"] == 7500
+    other = experiments.robustness("increasing", 7500, seed=5, inputs=inputs, methods=("analytic", "newton"))
+    assert other != runs[0]          # and the seed does matter
+
+
+def test_the_correctly_rounded_libm_is_the_default():
+    cr = experiments.root_selection("unordered", 200_000, seed=8)
+    platform = experiments.root_selection("unordered", 200_000, seed=8, libm="platform")
+    assert cr["libm"] == "correctly-rounded" and platform["libm"] == "platform"
+    assert sum(cr["counts"].values()) == sum(platform["counts"].values()) == 200_000
+    with pytest.raises(ValueError, match="libm"):
+        experiments.root_selection("unordered", 10, libm="fast-math")
+    with pytest.raises(ValueError, match="float64 only"):
+        experiments.robustness("unordered", 10, dtype="float32", libm="correctly-rounded")
+
+
+def test_hypotheses_split_into_portable_and_machine_rows():
+    portable = experiments.hypotheses(2000, seed=1, which="portable")
+    machine = experiments.hypotheses(2000, seed=1, which="machine")
+    assert {r["dtype"] for r in portable} == {"float64"} and all(r["libm"] == "correctly-rounded" for r in portable)
+    assert {r["dtype"] for r in machine} == {"float32", "longdouble"}
+    assert len(portable) + len(machine) == len(experiments.HYPOTHESES)
 
 
 def test_rand15_inputs_make_newton_fail_at_flat_ends():

@@ -8,29 +8,68 @@
 
 Timing lives in :mod:`pchip.study.timing` (it needs JAX).  Each function returns
 plain dicts of numbers (JSON-ready); percentages are 0-100.
+
+Two choices make every number depend on the seed and the sample size alone:
+
+* **Inputs** are drawn in blocks of :data:`BLOCK` cases, block b from its own
+  generator (child b of ``SeedSequence(seed)``), whatever the chunk size
+  the work is done in (:data:`CHUNK`, for memory).
+* **The paper's analytic method** evaluates pow, atan2, cos and sin with
+  ``libm="correctly-rounded"`` (the default, :mod:`pchip.study.correctly_rounded`),
+  the same bits on every machine; ``libm="platform"`` uses NumPy's own
+  functions, which depend on the CPU (the machine rows of ``reproduce``).
+  float32 and long double arithmetic always use the platform's.
 """
 from __future__ import annotations
 
 import numpy as np
 
+import math
+
 from .. import paper
 from ..backend import NUMPY
-from .sampling import sample
+from . import correctly_rounded
+from .sampling import SAMPLERS
 
-__all__ = ["CHUNK", "THRESHOLDS", "PAPER_ROBUSTNESS", "PAPER_ROOT_SELECTION", "DTYPES", "HYPOTHESES",
-           "SPLIT_METHODS", "QUANTILES", "root_selection", "robustness", "hypotheses", "ulp_condition",
+__all__ = ["CHUNK", "BLOCK", "LIBMS", "draw", "THRESHOLDS", "PAPER_ROBUSTNESS", "PAPER_ROOT_SELECTION", "DTYPES", "HYPOTHESES",
+           "SPLIT_METHODS", "QUANTILES", "root_selection", "robustness", "portable", "hypotheses", "ulp_condition",
            "error_split"]
 
-#: Chunk size for the large runs (bounded memory; results do not depend on
-#: the machine, only on the seed and this constant).
+#: Cases per chunk of work in the large runs (bounded memory; the results do
+#: not depend on it).
 CHUNK = 1_000_000
 
+#: Cases per block of drawn inputs (each block has its own generator).
+BLOCK = 1 << 16
 
-def _chunks(n):
-    sizes = [CHUNK] * (n // CHUNK)
-    if n % CHUNK:
-        sizes.append(n % CHUNK)
-    return sizes
+#: The backends of the paper's kernels, by ``libm`` choice.
+LIBMS = {"correctly-rounded": correctly_rounded.BACKEND, "platform": NUMPY}
+
+
+def draw(distribution, samples, seed, inputs="uniform"):
+    """Chunks (x, t0) of the ``samples`` cases of ``seed``: at most about
+    :data:`CHUNK` cases each, drawn block by block (see the module docstring)."""
+    blocks = math.ceil(samples / BLOCK)
+    children = np.random.SeedSequence(seed).spawn(blocks)
+    per_chunk = max(1, CHUNK // BLOCK)
+    for first in range(0, blocks, per_chunk):
+        parts = []
+        for b in range(first, min(first + per_chunk, blocks)):
+            n = min(BLOCK, samples - b * BLOCK)
+            parts.append(SAMPLERS[inputs](distribution, n, np.random.default_rng(children[b])))
+        yield np.concatenate([x for x, _ in parts], axis=1), np.concatenate([t for _, t in parts])
+
+
+def _chunk_count(samples):
+    return math.ceil(math.ceil(samples / BLOCK) / max(1, CHUNK // BLOCK))
+
+
+def _backend(libm, dtype="float64"):
+    if libm not in LIBMS:
+        raise ValueError(f"libm must be one of {sorted(LIBMS)}, got {libm!r}")
+    if libm == "correctly-rounded" and dtype != "float64":
+        raise ValueError(f"libm='correctly-rounded' is for float64 only, got dtype {dtype!r}")
+    return LIBMS[libm]
 
 
 def _progress(iterable, total, desc, progress):
@@ -40,21 +79,21 @@ def _progress(iterable, total, desc, progress):
     return tqdm(iterable, total=total, desc=desc, unit="chunk", leave=False)
 
 
-def root_selection(distribution, samples, seed=0, progress=False):
+def root_selection(distribution, samples, seed=0, libm="correctly-rounded", progress=False):
     """Poly3's branch on Eq. (26): y = PCHIP(x, t0), then Poly3 on its cubic.
 
     Returns t1, t2, t3 as percentages of the cases that Poly3 itself solved
     (the paper's "where one of the three roots had a feasible solution, i.e.
     Poly2 was not called"), and poly2 and none as percentages of all samples.
     """
-    rng = np.random.default_rng(seed)
+    be = _backend(libm)
     counts = dict.fromkeys((paper.ROOT_T1, paper.ROOT_T2, paper.ROOT_T3,
                             paper.ROOT_POLY2, paper.ROOT_NONE), 0)
-    sizes = _chunks(samples)
-    for n in _progress(sizes, len(sizes), f"roots/{distribution}", progress):
-        x, t0 = sample(distribution, n, rng)
-        y = paper.pchip(*x, t0)
-        _, code = paper.poly3(*paper.cubic_coefficients(*x, y), return_root=True)
+    chunks = draw(distribution, samples, seed)
+    for x, t0 in _progress(chunks, _chunk_count(samples), f"roots/{distribution}", progress):
+        with np.errstate(all="ignore"):
+            y = paper.pchip.kernel(NUMPY, *x, t0)
+            _, code = paper.poly3.kernel(be, *paper.cubic_coefficients.kernel(NUMPY, *x, y), return_root=True)
         values, k = np.unique(code, return_counts=True)
         for v, c in zip(values, k):
             counts[int(v)] += int(c)
@@ -62,6 +101,7 @@ def root_selection(distribution, samples, seed=0, progress=False):
     pair = counts[1] + counts[2]
     return {
         "samples": int(samples),
+        "libm": libm,
         "t1": 100.0 * counts[1] / solved,
         "t2": 100.0 * counts[2] / solved,
         "t3": 100.0 * counts[3] / solved,
@@ -110,10 +150,11 @@ def _newton_residual_stop(x, y, delta=1e-9, max_iter=paper.NEWTON_MAX_ITER):
     return np.clip(t, 0.0, 1.0)
 
 
-def _methods(dtype):
+def _methods(dtype, libm="correctly-rounded"):
     from ..solver import inverse
+    be = _backend(libm, dtype)
     methods = {
-        "analytic": lambda x, y: paper.inv_pchip_poly3.kernel(NUMPY, *x, y),
+        "analytic": lambda x, y: paper.inv_pchip_poly3.kernel(be, *x, y),
         "newton": lambda x, y: paper.inv_pchip_newton.kernel(NUMPY, *x, y, delta=1e-9),
         "newton_delta_1e-8": lambda x, y: paper.inv_pchip_newton.kernel(NUMPY, *x, y, delta=1e-8),
         "newton_delta_1e-10": lambda x, y: paper.inv_pchip_newton.kernel(NUMPY, *x, y, delta=1e-10),
@@ -125,18 +166,20 @@ def _methods(dtype):
 
 
 def robustness(distribution, samples, seed=0, inputs="uniform", dtype="float64",
-               methods=None, newton_residual=False, progress=False):
+               methods=None, newton_residual=False, libm=None, progress=False):
     """Eq. (26): counts of eps = |t - t0| above each threshold, per method.
 
     ``inputs`` picks the sampler (:data:`pchip.study.sampling.SAMPLERS`: NumPy
     uniforms, or 15-bit rand()/RAND_MAX); ``dtype`` the arithmetic of both
     the forward PCHIP and the paper's solvers ("longdouble" is x87 80-bit on
-    x86-64 Linux).  Cases with x1 == x2 (t = 0.5 by design, which the paper
-    excludes) are counted apart as ``flat_segments``.
+    x86-64 Linux); ``libm`` the analytic method's functions (default:
+    correctly rounded for float64, the platform's otherwise).  Cases with
+    x1 == x2 (t = 0.5 by design, which the paper excludes) are counted apart
+    as ``flat_segments``.
     """
-    from .sampling import SAMPLERS
-    rng = np.random.default_rng(seed)
-    table = _methods(dtype)
+    if libm is None:
+        libm = "correctly-rounded" if dtype == "float64" else "platform"
+    table = _methods(dtype, libm)
     if newton_residual:
         table["newton_residual_stop"] = _newton_residual_stop
     chosen = list(table) if methods is None else list(methods)
@@ -146,10 +189,9 @@ def robustness(distribution, samples, seed=0, inputs="uniform", dtype="float64",
     # Where Newton's tail lives: eps > 1e-9 cases with t0 exactly 0 or 1, and of
     # those, how many have a flat tangent at that end (a double root there).
     tail = {"cases": 0, "t0_at_end": 0, "flat_tangent_at_t0": 0}
-    sizes = _chunks(samples)
+    chunks = draw(distribution, samples, seed, inputs)
     with np.errstate(all="ignore"):
-        for n in _progress(sizes, len(sizes), f"robustness/{distribution}", progress):
-            x, t0 = SAMPLERS[inputs](distribution, n, rng)
+        for x, t0 in _progress(chunks, _chunk_count(samples), f"robustness/{distribution}", progress):
             x, t0 = x.astype(DTYPES[dtype]), t0.astype(DTYPES[dtype])
             keep = x[1] != x[2]
             flat += int((~keep).sum())
@@ -168,7 +210,7 @@ def robustness(distribution, samples, seed=0, inputs="uniform", dtype="float64",
                     tail["t0_at_end"] += int(at0.sum() + at1.sum())
                     tail["flat_tangent_at_t0"] += int((at0 & (m1 == 0)).sum() + (at1 & (m2 == 0)).sum())
     out = {"samples": int(samples), "distribution": distribution, "inputs": inputs,
-           "dtype": dtype, "flat_segments": flat, **counts}
+           "dtype": dtype, "libm": libm, "flat_segments": flat, **counts}
     if "newton" in chosen:
         out["newton_tail"] = tail
     return out
@@ -185,16 +227,29 @@ HYPOTHESES = (
 )
 
 
-def hypotheses(samples, seed=0, distribution="unordered", progress=False):
-    """Robustness counts of the paper's two methods under each hypothesis."""
+def portable(hypothesis):
+    """True for a row of :data:`HYPOTHESES` whose numbers are the same on every
+    machine: float64 (its analytic method correctly rounded).  float32 and
+    long double rows measure the platform (NumPy's float32 functions, the x87
+    unit and its library), so ``reproduce`` writes them to the machine file."""
+    return dict(hypothesis[1]).get("dtype", "float64") == "float64"
+
+
+def hypotheses(samples, seed=0, distribution="unordered", which="portable", progress=False):
+    """Robustness counts of the paper's two methods under each hypothesis
+    (``which``: "portable", "machine" or "all" rows, see :func:`portable`)."""
+    if which not in ("portable", "machine", "all"):
+        raise ValueError(f"which must be 'portable', 'machine' or 'all', got {which!r}")
     rows = []
     for label, kwargs in HYPOTHESES:
+        if which != "all" and portable((label, kwargs)) != (which == "portable"):
+            continue
         r = robustness(distribution, samples, seed=seed, newton_residual=True,
                        methods=("analytic", "newton", "newton_delta_1e-8", "newton_residual_stop"),
                        progress=progress, **kwargs)
-        rows.append({"hypothesis": label, "samples": int(samples), **kwargs, **{k: r[k] for k in (
-            "flat_segments", "analytic", "newton", "newton_delta_1e-8", "newton_residual_stop",
-            "newton_tail")}})
+        rows.append({"hypothesis": label, "samples": int(samples), **kwargs, "libm": r["libm"],
+                     **{k: r[k] for k in ("flat_segments", "analytic", "newton", "newton_delta_1e-8",
+                                          "newton_residual_stop", "newton_tail")}})
     return rows
 
 
@@ -228,7 +283,7 @@ def ulp_condition(x, t_exact):
         return np.spacing(np.abs(y)) / (slope * np.spacing(np.maximum(t_exact, 2.0 ** -1022)))
 
 
-def error_split(distribution, samples, seed=0, progress=False):
+def error_split(distribution, samples, seed=0, libm="correctly-rounded", progress=False):
     """eps = |t - t0| split into |t* - t0| (forward rounding of y) and |t - t*|
     (each solver's own error, in ulps of t*), t* the exact inverse of the double y.
 
@@ -238,10 +293,10 @@ def error_split(distribution, samples, seed=0, progress=False):
     (for the study's figures) under ``"arrays"``.
     """
     from .. import reference
-    rng = np.random.default_rng(seed)
-    x, t0 = sample(distribution, samples, rng)
+    chunks = list(draw(distribution, samples, seed))
+    x, t0 = np.concatenate([c[0] for c in chunks], axis=1), np.concatenate([c[1] for c in chunks])
     y = paper.pchip(*x, t0)
-    table = _methods("float64")
+    table = _methods("float64", libm)
     iterator = range(samples)
     if progress:
         from tqdm.auto import tqdm
