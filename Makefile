@@ -1,16 +1,21 @@
-# make reproduce : every figure and table of the paper (results/, figures/)
+# make reproduce : every figure and table of the paper (results/, figures/, README's block)
 # make test      : the test suite (notebooks included)
-# Both create .venv with `python3 -m venv` and install the project when needed.
+# make verify    : regenerate everything into build/verify and compare with what is committed
+# They create .venv with `python3 -m venv` and install the exact versions of
+# requirements.lock (the ones that made the committed results) when needed.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: reproduce quick test figures benchmark mutation clean
+.PHONY: reproduce quick test verify readme figures benchmark mutation lock clean
 
-$(STAMP): pyproject.toml
+PIP := $(BIN)/python -m pip --disable-pip-version-check
+
+$(STAMP): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e ".[study,test]"
+	$(PIP) install --quiet -r requirements.lock
+	$(PIP) install --quiet --no-deps -e .
 	touch $(STAMP)
 
 reproduce: $(STAMP)
@@ -24,6 +29,19 @@ figures: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+verify: $(STAMP)
+	$(BIN)/python -m pchip verify
+
+readme: $(STAMP)
+	$(BIN)/python -m pchip readme
+
+# Re-resolve the lock file from pyproject.toml's ranges in a fresh environment.
+lock:
+	rm -rf build/lock-venv
+	$(PYTHON) -m venv build/lock-venv
+	build/lock-venv/bin/python -m pip install --quiet --disable-pip-version-check ".[study,test]"
+	build/lock-venv/bin/python -m pip freeze --exclude-editable | grep -v "^pchip" > requirements.lock
 
 benchmark: $(STAMP)
 	$(BIN)/python benchmarks/run.py

@@ -55,8 +55,11 @@ class Keyframes:
 
 def _number(value, what):
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{what} must be a number, got {value!r}")
-    value = float(value)
+        raise ValueError(f"{what} must be a number, got {str(value)[:40]!r}")
+    try:
+        value = float(value)
+    except OverflowError:
+        raise ValueError(f"{what} must be finite, got an integer of {len(str(value))} digits") from None
     if not math.isfinite(value):
         raise ValueError(f"{what} must be finite, got {value!r}")
     return value
@@ -104,8 +107,8 @@ def parse_keyframes(data):
     bad = np.nonzero(np.diff(times) <= 0)[0]
     if bad.size:
         i = int(bad[0])
-        raise ValueError(f"key times must strictly increase: keyframe {i + 1} ({times[i + 1]!r}) "
-                         f"is not after keyframe {i} ({times[i]!r})")
+        raise ValueError(f"key times must strictly increase: keyframe {i + 1} ({float(times[i + 1])!r}) "
+                         f"is not after keyframe {i} ({float(times[i])!r})")
     return Keyframes(times, np.array(positions), np.array(targets), np.array(rolls), np.array(scales))
 
 
@@ -114,6 +117,8 @@ def _decode(text, name):
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise ValueError(f"{name} is not valid JSON: {exc.msg} (line {exc.lineno})") from None
+    except (RecursionError, ValueError) as exc:      # nesting too deep, an integer too long
+        raise ValueError(f"{name} cannot be read: {str(exc).split(';')[0]}") from None
     return parse_keyframes(data)
 
 
@@ -145,19 +150,21 @@ class CameraPath:
 
     def __init__(self, keys: Keyframes):
         self.keys = keys
-        self.time = Spline(keys.times)
-        self.position = [Spline(keys.positions[:, j]) for j in range(3)]
-        self.target = [Spline(keys.targets[:, j]) for j in range(3)]
-        self.roll = Spline(keys.rolls)
-        self.scale = Spline(keys.scales, log=True)
+        with np.errstate(all="ignore"):           # keys near the double range: differences overflow
+            self.time = Spline(keys.times)
+            self.position = [Spline(keys.positions[:, j]) for j in range(3)]
+            self.target = [Spline(keys.targets[:, j]) for j in range(3)]
+            self.roll = Spline(keys.rolls)
+            self.scale = Spline(keys.scales, log=True)
 
     def frame_times(self, fps):
         """T_k = t_first + k / fps for every k with T_k <= t_last."""
         fps = float(fps)
         if not (math.isfinite(fps) and fps > 0):
             raise ValueError(f"fps must be a positive number, got {fps!r}")
-        t0, t1 = self.keys.times[0], self.keys.times[-1]
-        span = (t1 - t0) * fps * (1 + 1e-12)
+        t0, t1 = float(self.keys.times[0]), float(self.keys.times[-1])
+        with np.errstate(over="ignore"):
+            span = (t1 - t0) * fps * (1 + 1e-12)
         if not span < MAX_FRAMES:       # also an infinite span
             raise ValueError(f"{fps!r} fps over {t1 - t0!r} s is more than {MAX_FRAMES} frames")
         count = int(math.floor(span)) + 1

@@ -31,6 +31,9 @@ commands:
   report      rewrite OUT/results/REPORT.md from the section3.json there
   figures     draw Figures 1-6 only (OUT/figures/fig1.png ... fig6.pdf)
   camera      sample a keyframed target camera at a frame rate (CSV, plots)
+  verify      regenerate the full results into build/verify and compare them
+              with the committed ones (numbers exactly, figures within a tolerance)
+  readme      rewrite README.md's generated block from results/section3.json
   shard       root selection and robustness counts on every local JAX device
               (the billion-sample scale-out; GPUs or many CPU devices)
 
@@ -41,15 +44,29 @@ Run "python -m pchip COMMAND --help" for the options of a command.
 
 # --- argument types (argparse reports their ValueError as a usage error) ------
 
-def positive_int(text):
-    """An integer >= 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
-    return value
+def bounded_int(low, high):
+    """An argparse type: an integer in [low, high]."""
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"expected an integer from {low} to {high}, got {text!r}")
+        return value
+    return parse
+
+
+def output_file(suffix=None):
+    """An argparse type: a file name to write (``suffix``: the extension it must have)."""
+    def parse(text):
+        path = Path(text)
+        if not text or not path.name or path.name in (".", ".."):
+            raise argparse.ArgumentTypeError(f"expected a file name, got {text!r}")
+        if suffix and path.suffix.lower() != suffix:
+            raise argparse.ArgumentTypeError(f"expected a {suffix} file name, got {text!r}")
+        return path
+    return parse
 
 
 def positive_float(text):
@@ -86,6 +103,21 @@ def _figures(args):
         print(path)
 
 
+def _verify(args):
+    from .study import verify
+    rows = verify.check(args.committed, args.fresh or args.out, regenerate=args.fresh is None,
+                        progress=not args.no_progress)
+    print(verify.render_table(rows))
+    if any(r[2] in verify.FAILING for r in rows):
+        raise _Failed()
+
+
+def _readme(args):
+    from .study import reproduce
+    for path in reproduce.render_readme(args.out):
+        print(path)
+
+
 def _shard(args):
     from .study import sharded
     result = sharded.counts(args.distribution, args.samples, seed=args.seed, batch=args.batch)
@@ -95,22 +127,22 @@ def _shard(args):
 def _camera(args):
     from . import camera
     from .study import publish
+    if args.plot or args.animate:
+        from .study import camera_figures, figures     # before writing anything: it needs the study extra
     path = camera.CameraPath(camera.load_keyframes(args.keys))
     text = camera.frames_csv(path, args.fps)
     # Check every destination before writing any, so a bad one writes nothing.
-    destinations = [args.output, args.plot and Path(args.plot).with_suffix(".png"), args.animate]
+    destinations = [args.output, args.plot, args.plot and args.plot.with_suffix(".pdf"), args.animate]
     for target in filter(None, destinations):
         publish.check_writable(target)
     if args.output:
         publish.write_text(args.output, text)
     else:
         sys.stdout.write(text)
-    if args.plot or args.animate:
-        from .study import camera_figures, figures
-        if args.plot:
-            figures.save(camera_figures.plot(path, args.fps), Path(args.plot).with_suffix(""))
-        if args.animate:
-            camera_figures.animate(path, args.fps, args.animate)
+    if args.plot:
+        figures.save(camera_figures.plot(path, args.fps), args.plot.with_suffix(""))
+    if args.animate:
+        camera_figures.animate(path, args.fps, args.animate)
 
 
 def build_parser():
@@ -143,15 +175,38 @@ def build_parser():
                    help="write DIR/figures (default: the current directory)")
     p.set_defaults(func=_figures)
 
+    p = sub.add_parser("verify", help="regenerate everything and compare with the committed results",
+                       description="Regenerate the full results (about 10 minutes) and compare every "
+                                   "committed number exactly and every figure within a tolerance; the "
+                                   "machine and timing files are listed, not compared. Exits 1 on any "
+                                   "difference.")
+    p.add_argument("--committed", metavar="DIR", type=Path,
+                   help="the results to check: DIR/results, DIR/figures, DIR/README.md "
+                        "(default: the current directory)")
+    p.add_argument("--out", metavar="DIR", type=Path, help="regenerate into DIR (default: build/verify)")
+    p.add_argument("--fresh", metavar="DIR", type=Path,
+                   help="compare with the run already in DIR instead of regenerating")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    p.set_defaults(func=_verify)
+
+    p = sub.add_parser("readme", help="rewrite README.md's generated block from the results",
+                       description="Render the results block of OUT/README.md from OUT/results/section3.json "
+                                   "(a full-scale run).")
+    p.add_argument("--out", metavar="DIR", type=Path, help="use DIR/README.md and DIR/results "
+                                                         "(default: the current directory)")
+    p.set_defaults(func=_readme)
+
     p = sub.add_parser("shard", help="Section III counts sharded over all local JAX devices",
                        description="Root-selection percentages and robustness counts of Eq. (26), "
                                    "drawn with jax.random on every local device (shard_map) and summed. "
                                    "For several CPU devices set "
                                    "XLA_FLAGS=--xla_force_host_platform_device_count=N.")
-    p.add_argument("--samples", type=positive_int, default=1_000_000_000, help="cases (default 1e9)")
+    p.add_argument("--samples", type=bounded_int(1, 10 ** 13), default=1_000_000_000,
+                   help="cases (default 1e9; rounded up to whole batches on every device)")
     p.add_argument("--distribution", choices=("unordered", "increasing"), default="unordered")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--batch", type=positive_int, default=1 << 20, help="cases per device per step")
+    p.add_argument("--seed", type=bounded_int(0, 2 ** 32 - 1), default=0)
+    p.add_argument("--batch", type=bounded_int(1, 1 << 24), default=1 << 20,
+                   help="cases per device per step (at most 2^24)")
     p.set_defaults(func=_shard)
 
     p = sub.add_parser("camera", help="sample a keyframed camera path at a frame rate",
@@ -160,23 +215,52 @@ def build_parser():
     p.add_argument("keys", metavar="KEYS.json", help='{"keyframes": [{"time": s, "position": [x, y, z], '
                                                      '"target": [x, y, z], "roll": deg, "scale": s}, ...]}')
     p.add_argument("--fps", type=positive_float, default=24.0, help="frames per second (default 24)")
-    p.add_argument("-o", "--output", metavar="FRAMES.csv", help="write the frames here (default: stdout)")
-    p.add_argument("--plot", metavar="PATH.png", help="also draw the path, time warp and zoom speed "
-                                                       "(PATH.png and PATH.pdf)")
-    p.add_argument("--animate", metavar="ZOOM.gif", help="also write a GIF of the zoom (scale channel)")
+    p.add_argument("-o", "--output", metavar="FRAMES.csv", type=output_file(),
+                   help="write the frames here (default: stdout)")
+    p.add_argument("--plot", metavar="PATH.png", type=output_file(".png"),
+                   help="also draw the path, time warp and zoom speed (PATH.png and PATH.pdf)")
+    p.add_argument("--animate", metavar="ZOOM.gif", type=output_file(".gif"),
+                   help="also write a GIF of the zoom (scale channel)")
     p.set_defaults(func=_camera)
     return parser
 
 
+class _Failed(Exception):
+    """A check failed; it has printed why."""
+
+
+#: Modules of the extras, and the extra that brings each.
+_EXTRAS = {"matplotlib": "study", "tqdm": "study", "gmpy2": "study", "PIL": "study", "sympy": "symbolic",
+           "jax": "jax", "jaxlib": "jax"}
+
+
 def main(argv=None):
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if args.command is None:
-        parser.print_help()
-        return 2
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return 2
+        return _run(args)
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+def _run(args):
     try:
         args.func(args)
         sys.stdout.flush()
+    except _Failed:
+        return 1
+    except ModuleNotFoundError as exc:
+        top = (exc.name or "").split(".")[0]
+        if top not in _EXTRAS:
+            raise
+        extra = _EXTRAS[top]
+        print(f"error: `{args.command}` needs the {extra} extra (module {top} is missing): "
+              f"pip install \"pchip[{extra}]\"", file=sys.stderr)
+        return 1
     except (ValueError, OSError) as exc:
         if isinstance(exc, BrokenPipeError):
             # The reader (| head) went away: stop quietly, as other tools do.
@@ -184,7 +268,4 @@ def main(argv=None):
             return 1
         print(f"error: {exc}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 130
     return 0

@@ -137,7 +137,7 @@ def test_an_unwritable_destination_writes_nothing(tmp_path, flag):
     folder = tmp_path / "existing_dir"
     folder.mkdir()
     csv_out = tmp_path / "frames.csv"
-    target = str(folder) if flag == "-o" else str(tmp_path / "missing" / "p.png")
+    target = str(folder) if flag == "-o" else str(tmp_path / "missing" / ("p.gif" if flag == "--animate" else "p.png"))
     args = [flag, target] if flag == "-o" else ["-o", str(csv_out), flag, target]
     r = run(str(EXAMPLE), *args)
     assert r.returncode == 1 and "cannot write" in r.stderr and "Traceback" not in r.stderr

@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+OTHER_CPU = "X86_V4 AVX512_ICL AVX512_SPR"
 
 
 def run(*args, cwd=ROOT):
@@ -66,7 +67,13 @@ def quick_runs(tmp_path_factory):
                           "--out", str(installed)], capture_output=True, text=True, cwd=elsewhere, env=env)
     assert out.returncode == 0, out.stderr
     assert list(elsewhere.iterdir()) == [], "the installed run wrote outside --out"
-    return source, installed, wheel
+    # The checkout again, computing as a machine without AVX-512 does (a no-op elsewhere).
+    other_cpu = tmp_path_factory.mktemp("other_cpu")
+    out = subprocess.run([sys.executable, "-m", "pchip", "reproduce", "--quick", "--no-progress",
+                          "--out", str(other_cpu)], capture_output=True, text=True, cwd=ROOT,
+                         env={**os.environ, "NPY_DISABLE_CPU_FEATURES": OTHER_CPU})
+    assert out.returncode == 0, out.stderr
+    return source, installed, wheel, other_cpu
 
 
 def test_the_wheel_ships_its_data(quick_runs):
@@ -78,9 +85,10 @@ def test_the_wheel_ships_its_data(quick_runs):
 
 def test_quick_reproduction_writes_every_file(quick_runs):
     d = quick_runs[0]
+    assert [p.name for p in d.iterdir() if p.name.startswith(".")] == []      # no staging left behind
     for name in [f"fig{k}.{ext}" for k in range(1, 7) for ext in ("png", "pdf")]:
         assert (d / "figures" / name).stat().st_size > 0
-    for name in ("section3.json", "timing.json", "REPORT.md"):
+    for name in ("section3.json", "machine.json", "timing.json", "REPORT.md", "machine.md"):
         assert (d / "results" / name).stat().st_size > 0
     data = json.loads((d / "results" / "section3.json").read_text())
     rs = data["root_selection"]
@@ -91,24 +99,70 @@ def test_quick_reproduction_writes_every_file(quick_runs):
     assert {"samples", "distribution", "analytic", "newton", "paper"} <= set(rob)
     assert set(rob["analytic"]) == {"1e-16", "1e-15", "1e-14", "1e-9", "1e-8", "1e-7"}
     assert all(isinstance(v, int) for v in rob["newton"].values())
-    t = data["timing"]
+    assert "timing" not in data and data["libm"] == "correctly-rounded"
+    assert all(h["dtype"] == "float64" for h in data["hypotheses"])
+    t = json.loads((d / "results" / "timing.json").read_text())
     assert {"calls", "newton_ns_per_call", "analytic_ns_per_call", "analytic_over_newton",
-            "paper_analytic_over_newton"} <= set(t)
+            "paper_analytic_over_newton", "platform"} <= set(t)
     assert t["paper_analytic_over_newton"] == 2.0
+    machine = json.loads((d / "results" / "machine.json").read_text())
+    assert {"cpu", "numpy_simd", "libc", "numpy", "jax"} <= set(machine["platform"])
+    assert {h["dtype"] for h in machine["hypotheses"]} == {"float32", "longdouble"}
+
+
+MACHINE = ("timing.json", "machine.json", "machine.md")
 
 
 def test_quick_reproduction_is_deterministic(quick_runs):
-    """The checkout's run and the wheel's give the same bytes (timings apart)."""
+    """The checkout's run and the wheel's give the same bytes (the machine files apart)."""
     a, b = quick_runs[:2]
     files = sorted(p.relative_to(a) for p in a.rglob("*") if p.is_file())
     assert files == sorted(p.relative_to(b) for p in b.rglob("*") if p.is_file())
     for rel in files:
-        if rel.name in ("timing.json", "section3.json", "REPORT.md"):
-            continue
-        assert (a / rel).read_bytes() == (b / rel).read_bytes(), rel
-    sa, sb = (json.loads((d / "results" / "section3.json").read_text()) for d in (a, b))
-    sa.pop("timing"), sb.pop("timing")
-    assert sa == sb
+        if rel.name not in MACHINE:
+            assert (a / rel).read_bytes() == (b / rel).read_bytes(), rel
+
+
+def test_quick_reproduction_is_portable(quick_runs):
+    """Computing as another CPU does: every portable number the same, every figure
+    within the tolerance, and verify says so."""
+    from pchip.study import compare, verify
+    a, other = quick_runs[0], quick_runs[3]
+    for name in ("section3.json", "REPORT.md"):
+        assert (a / "results" / name).read_bytes() == (other / "results" / name).read_bytes(), name
+    for png in sorted((a / "figures").glob("*.png")) + sorted((a / "figures").glob("*.gif")):
+        assert compare.images_match(png, other / "figures" / png.name), png.name
+    rows = verify.check(a, other, regenerate=False)
+    assert not [r for r in rows if r[2] in ("DIFFERS", "MISSING") and r[0] != "README.md"]
+
+
+def test_verify_reports_a_tampered_number_and_a_tampered_figure(quick_runs, tmp_path):
+    from PIL import Image
+
+    from pchip.study import report
+    committed = tmp_path / "committed"
+    shutil.copytree(quick_runs[0], committed)
+    data = json.loads((committed / "results" / "section3.json").read_text())
+    (committed / "README.md").write_text(report.replace_block(
+        "# x\n<!-- results:start -->\n<!-- results:end -->\n", "results", report.readme_summary(data)))
+    fresh = quick_runs[1]
+    ok = subprocess.run([sys.executable, "-m", "pchip", "verify", "--committed", str(committed),
+                         "--fresh", str(fresh)], capture_output=True, text=True, cwd=tmp_path)
+    assert ok.returncode == 0, ok.stdout + ok.stderr
+    assert "0 failed" in ok.stdout.splitlines()[-1]
+    data["robustness"]["analytic"]["1e-16"] += 1
+    (committed / "results" / "section3.json").write_text(json.dumps(data, indent=1) + "\n")
+    png = committed / "figures" / "fig2.png"
+    image = Image.open(png).convert("RGB")
+    image.paste((0, 0, 0), (100, 100, 160, 160))
+    image.save(png)
+    bad = subprocess.run([sys.executable, "-m", "pchip", "verify", "--committed", str(committed),
+                          "--fresh", str(fresh)], capture_output=True, text=True, cwd=tmp_path)
+    assert bad.returncode == 1, bad.stderr
+    lines = {line.split()[0]: line for line in bad.stdout.splitlines() if line.strip()}
+    assert "DIFFERS" in lines["results/section3.json"] and "robustness/analytic/1e-16" in lines["results/section3.json"]
+    assert "DIFFERS" in lines["figures/fig2.png"] and "RMS" in lines["figures/fig2.png"]
+    assert "machine" in lines["results/timing.json"]
 
 
 @pytest.mark.parametrize("args, word", [

@@ -84,11 +84,16 @@ def test_figures_are_deterministic(tmp_path):
 
 @pytest.mark.parametrize("name", sorted(figures.FIGURES))
 def test_committed_figures_match_a_fresh_drawing(name, tmp_path):
-    """figures/ holds exactly what `python -m pchip figures` draws with the pinned matplotlib."""
+    """figures/ holds what `python -m pchip figures` draws with the pinned matplotlib, within
+    the tolerance for other CPUs (the LPCHIP figures plot NumPy's exp and log)."""
     from pathlib import Path
+
+    from matplotlib.testing.compare import compare_images
+
+    from pchip.study.compare import IMAGE_TOLERANCE
     committed = Path(__file__).resolve().parents[1] / "figures" / f"{name}.png"
     if not committed.exists():
         pytest.skip("figures/ not generated yet")
     fig, _ = figures.FIGURES[name]()
     (fresh,) = [p for p in figures.save(fig, tmp_path / name) if p.suffix == ".png"]
-    assert fresh.read_bytes() == committed.read_bytes()
+    assert compare_images(str(committed), str(fresh), tol=IMAGE_TOLERANCE) is None

@@ -51,7 +51,8 @@ _TINY = np.finfo(np.float64).smallest_normal
 _COUNTS = {"arctan2": [0, 0], "cos": [0, 0], "sin": [0, 0], "power": [0, 0]}
 
 
-def _evaluate(name, wide_function, mpfr_function, *args):
+def _evaluate(name, wide_function, mpfr_function, *args, exact=None):
+    """``exact(*flat_args)``: a mask of elements whose long double value is exact (and a double)."""
     args = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in args))
     shape = args[0].shape
     flat = [a.reshape(-1) for a in args]
@@ -66,6 +67,8 @@ def _evaluate(name, wide_function, mpfr_function, *args):
             err = LONG_DOUBLE_ULPS * _WIDE_EPS * np.abs(wide)
             decided = (miss + err < half) & np.isfinite(out) & (np.abs(out) >= _TINY)
             decided |= (wide == 0) & np.all([a == 0 for a in flat], axis=0)   # exact zeros
+            if exact is not None:
+                decided |= exact(*flat)
         else:
             out = np.empty(flat[0].shape)
             decided = np.zeros(out.shape, dtype=bool)
@@ -85,7 +88,8 @@ def _mpfr_power(x, y):
 
 def arctan2(y, x):
     """The correctly rounded atan2(y, x), elementwise."""
-    return _evaluate("arctan2", np.arctan2, gmpy2.atan2, y, x)
+    # atan2(+-0, x > 0) is +-0 exactly (Poly3 asks it whenever b0 >= 0).
+    return _evaluate("arctan2", np.arctan2, gmpy2.atan2, y, x, exact=lambda y, x: (y == 0) & (x > 0))
 
 
 def cos(x):

@@ -31,7 +31,7 @@ from ..backend import NUMPY
 from . import correctly_rounded
 from .sampling import SAMPLERS
 
-__all__ = ["CHUNK", "BLOCK", "LIBMS", "draw", "THRESHOLDS", "PAPER_ROBUSTNESS", "PAPER_ROOT_SELECTION", "DTYPES", "HYPOTHESES",
+__all__ = ["CHUNK", "BLOCK", "LIBMS", "draw", "THRESHOLDS", "PAPER_ROBUSTNESS", "PAPER_ROOT_SELECTION", "PAPER", "DTYPES", "HYPOTHESES",
            "SPLIT_METHODS", "QUANTILES", "root_selection", "robustness", "portable", "hypotheses", "ulp_condition",
            "error_split"]
 
@@ -129,6 +129,15 @@ PAPER_ROBUSTNESS = {
 PAPER_ROOT_SELECTION = {
     "unordered": {"t1": 4.0, "t2": 96.0, "t3": 0.1},
     "increasing": {"t1": 44.0, "t2": 56.0, "t3": 0.4},
+}
+
+#: Every number the paper reports that the study compares with, in one table.
+PAPER = {
+    "root_selection": PAPER_ROOT_SELECTION,
+    "robustness": PAPER_ROBUSTNESS,
+    "robustness_samples": 1_000_000,
+    "analytic_over_newton": 2.0,       # Section III: Newton about twice as fast
+    "fig4_base": 3.146,                # Fig. 4: the largest base without a singularity
 }
 
 DTYPES = {"float64": np.float64, "longdouble": np.longdouble, "float32": np.float32}

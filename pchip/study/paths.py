@@ -12,13 +12,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["DEFAULT_OUT", "QUICK_OUT", "default_out", "results", "figures", "readme"]
+__all__ = ["DEFAULT_OUT", "QUICK_OUT", "VERIFY_OUT", "default_out", "results", "figures", "readme"]
 
 #: OUT when ``--out`` is not given (relative to the working directory).
 DEFAULT_OUT = Path(".")
 
 #: OUT of a quick run when ``--out`` is not given.
 QUICK_OUT = Path("build") / "quick"
+
+#: Where ``verify`` regenerates the full results when ``--fresh`` is not given.
+VERIFY_OUT = Path("build") / "verify"
 
 
 def default_out(scale):

@@ -3,10 +3,11 @@
 A file is written to a temporary file in the target's own folder and renamed
 over the target only when it is complete, so a reader never sees half a
 file.  On any failure, Ctrl-C included, the temporary file is removed and the
-target is left as it was.  The result has the permissions ``open()`` would
-give it (0666 less the umask, where ``tempfile.mkstemp`` alone gives 0600),
-and a target that is a symbolic link is written through: the file the link
-points to is replaced, the link stays.
+target is left as it was.  A new file gets the permissions ``open()`` would
+give it (0666 less the umask, where ``tempfile.mkstemp`` alone gives 0600), a
+replaced file keeps its own; a target that is a symbolic link is written
+through (the file the link points to is replaced, the link stays), and a
+loop of links is refused.
 """
 from __future__ import annotations
 
@@ -28,7 +29,12 @@ def _umask():
 def _target(path):
     """The file a write to ``path`` replaces; OSError naming the problem."""
     path = Path(path)
-    target = Path(os.path.realpath(path))
+    try:
+        target = Path(os.path.realpath(path, strict=True))
+    except FileNotFoundError:                     # a new file, or a dangling link: written through
+        target = Path(os.path.realpath(path))
+    except OSError:
+        raise OSError(f"cannot write {path}: a loop of symbolic links") from None
     if target.is_dir():
         raise IsADirectoryError(f"cannot write {path}: it is a directory")
     if not target.parent.is_dir():
@@ -44,11 +50,15 @@ def replacing(path, suffix=".tmp"):
     the format from it).
     """
     target = _target(path)
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=suffix)
+    mode = (target.stat().st_mode & 0o7777) if target.exists() else 0o666 & ~_umask()
+    try:
+        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=suffix)
+    except PermissionError:
+        raise PermissionError(f"cannot write {path}: permission denied in {target.parent}") from None
     os.close(fd)
     try:
         yield Path(tmp)
-        os.chmod(tmp, 0o666 & ~_umask())
+        os.chmod(tmp, mode)
         os.replace(tmp, target)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

@@ -1,24 +1,64 @@
-"""results/REPORT.md: the paper's Section III and figures beside ours.
+"""results/REPORT.md, results/machine.md and README's summary: the paper's Section III beside ours.
 
-Rendered from the numbers of one ``reproduce`` run; every number in the
-report comes from ``section3.json`` or from :func:`pchip.study.figures.zoom_thresholds`,
-and each verdict is computed from them by the rules stated in the report.
+Rendered from the numbers of one ``reproduce`` run: every number comes from
+``section3.json`` (portable), ``machine.json`` or ``timing.json`` (this
+machine), every paper value from :data:`pchip.study.experiments.PAPER`, and
+every verdict from the rules below, which the report states.
 """
 from __future__ import annotations
 
 import math
 import os
 
-from .experiments import THRESHOLDS
+from .experiments import PAPER, THRESHOLDS
 
-__all__ = ["POISSON_SIGMAS", "consistent", "render", "readme_summary", "replace_block"]
+__all__ = ["POISSON_SIGMAS", "ROOT_TOLERANCE", "TIMING_TOLERANCE", "consistent", "roots_agree",
+           "timing_agrees", "hypothesis_verdict", "fig4_answer", "render", "render_machine",
+           "readme_summary", "replace_block"]
 
+#: Counts agree when they differ by at most this many Poisson standard deviations.
 POISSON_SIGMAS = 3.0
+#: Root-selection percentages agree within this many percentage points.
+ROOT_TOLERANCE = 0.5
+#: The timing ratio agrees within this much of the paper's.
+TIMING_TOLERANCE = 0.3
 
 
 def consistent(ours, paper):
     """Counts agree within 3 Poisson standard deviations of the larger count."""
     return abs(ours - paper) <= POISSON_SIGMAS * math.sqrt(max(ours, paper, 1))
+
+
+def roots_agree(ours, paper):
+    """Root selection agrees: t1, t2 (the paper's normalisation) and t3 within 0.5 points."""
+    return (abs(ours["t1_of_t1_t2"] - paper["t1"]) <= ROOT_TOLERANCE
+            and abs(ours["t2_of_t1_t2"] - paper["t2"]) <= ROOT_TOLERANCE
+            and abs(ours["t3"] - paper["t3"]) <= ROOT_TOLERANCE)
+
+
+def timing_agrees(ratio, paper=PAPER["analytic_over_newton"]):
+    """The analytic / Newton time ratio agrees within 0.3 of the paper's."""
+    return abs(ratio - paper) <= TIMING_TOLERANCE
+
+
+def hypothesis_verdict(h, paper=PAPER["robustness"]):
+    """(analytic explained, Newton explained, delta 1e-8 explained, residual stop explained)."""
+    a, n, n8, res = h["analytic"], h["newton"], h["newton_delta_1e-8"], h["newton_residual_stop"]
+    return (all(consistent(a[t], paper["analytic"][t]) for t in ("1e-16", "1e-15", "1e-14")),
+            all(consistent(n[t], paper["newton"][t]) for t in ("1e-9", "1e-8", "1e-7")),
+            consistent(n8["1e-9"], paper["newton_delta_1e-8"]["1e-9"]),
+            all(consistent(res[t], paper["newton"][t]) for t in ("1e-9", "1e-8", "1e-7")))
+
+
+def fig4_answer(zoom, paper=PAPER["fig4_base"]):
+    """(hits, closest): the readings of Fig. 4's threshold that give the paper's base, and the nearest one."""
+    hits = [r for r in zoom if r[3] is not None and abs(r[3] - paper) < 5e-4]
+    closest = min((r for r in zoom if r[3] is not None and r[3] == r[3]), key=lambda r: abs(r[3] - paper))
+    return hits, closest
+
+
+def _triple(values, fmt="g"):
+    return " / ".join(format(v, fmt) for v in values)
 
 
 def _fmt(v, digits=2):
@@ -39,56 +79,83 @@ def _table(header, rows):
     return "\n".join(lines)
 
 
-def _root_section(rs):
+def _paper_roots(d):
+    r = PAPER["root_selection"][d]
+    return f"{r['t1']:g} / {r['t2']:g} / ~{r['t3']:g}"
+
+
+def _paper_counts(method, thresholds):
+    return " / ".join(str(PAPER["robustness"][method][t]) for t in thresholds)
+
+
+def _root_rows(rs, distributions=("unordered", "increasing")):
     rows, verdicts = [], []
-    for d in ("unordered", "increasing"):
-        ours, paper = rs[d], rs["paper"][d]
-        ok = (abs(ours["t1_of_t1_t2"] - paper["t1"]) <= 0.5 and abs(ours["t2_of_t1_t2"] - paper["t2"]) <= 0.5
-              and abs(ours["t3"] - paper["t3"]) <= 0.5)
+    for d in distributions:
+        ours = rs[d]
+        ok = roots_agree(ours, PAPER["root_selection"][d])
         verdicts.append(ok)
-        rows.append([d, f"{paper['t1']:g} / {paper['t2']:g} / ~{paper['t3']:g}",
+        rows.append([d, _paper_roots(d),
                      f"{ours['t1_of_t1_t2']:.2f} / {ours['t2_of_t1_t2']:.2f} / {ours['t3']:.3f}",
                      f"{ours['t1']:.2f} / {ours['t2']:.2f} / {ours['t3']:.3f}",
                      _fmt(ours["poly2"], 4), _fmt(ours["none"], 4), str(ours["samples"]),
                      "reproduces" if ok else "differs"])
+    return rows, all(verdicts)
+
+
+_ROOT_HEADER = ["inputs", "paper t1 / t2 / t3 (%)", "ours, paper's normalisation", "ours, t1 + t2 + t3 = 100",
+                "Poly2 (%)", "none (%)", "samples", "verdict"]
+
+
+def _root_section(rs):
+    rows, ok = _root_rows(rs)
     text = [
         "## 1. Root selection (Section III, last paragraph)",
         "",
         "Eq. (26) with random inputs; which of Poly3's roots answers, as a percentage of the cases "
         "that Poly3 solved itself (Poly2 and 'none' as percentages of all cases). Distributions "
         "(`pchip.study.sampling`): *unordered* = x0..x3 i.i.d. U(0, 1); *increasing* = partial sums of "
-        "four U(0, 1) steps; t0 ~ U(0, 1).",
+        "four U(0, 1) steps; t0 ~ U(0, 1). Poly3's pow, atan2, cos and sin are correctly rounded "
+        "(`pchip.study.correctly_rounded`), so these numbers are the same on every machine.",
         "",
-        "Normalisation: the paper's t1 and t2 add up to exactly 100 % (4 + 96, 44 + 56) while t3 is "
+        "Normalisation: the paper's t1 and t2 add up to exactly 100 % "
+        f"({_paper_roots('unordered').split(' / ~')[0].replace(' / ', ' + ')}, "
+        f"{_paper_roots('increasing').split(' / ~')[0].replace(' / ', ' + ')}) while t3 is "
         "'also selected', so we read its t1 and t2 as shares of the cases answered by t1 or t2, and t3 as "
         "a share of all cases Poly3 solved. Both normalisations are shown. Verdict rule: t1, t2 (paper's "
-        "normalisation) and t3 within 0.5 percentage points.",
+        f"normalisation) and t3 within {ROOT_TOLERANCE:g} percentage points.",
         "",
-        _table(["inputs", "paper t1 / t2 / t3 (%)", "ours, paper's normalisation", "ours, t1 + t2 + t3 = 100",
-                "Poly2 (%)", "none (%)", "samples", "verdict"], rows),
+        _table(_ROOT_HEADER, rows),
         "",
         "The other natural way to draw increasing keys, sorting four uniforms (`sorted`), gives "
         f"{rs['sorted']['t1_of_t1_t2']:.2f} / {rs['sorted']['t2_of_t1_t2']:.2f} / {rs['sorted']['t3']:.3f} % "
-        f"({rs['sorted']['samples']} cases), further from the paper's 44 / 56 / ~0.4; we keep the partial sums.",
+        f"({rs['sorted']['samples']} cases), "
+        + ("also within the rule" if roots_agree(rs["sorted"], PAPER["root_selection"]["increasing"]) else
+           f"further from the paper's {_paper_roots('increasing')}") + "; we keep the partial sums.",
     ]
-    return "\n".join(text), all(verdicts)
+    return "\n".join(text), ok
 
 
-def _robustness_section(rob):
-    paper = rob["paper"]
+def _count_rows(rob, methods, distribution_rob=None):
     rows = []
-    for method in ("analytic", "newton", "newton_delta_1e-8", "newton_delta_1e-10", "fast", "accurate"):
+    for method in methods:
         ours = rob[method]
         cells = [method]
         for th in THRESHOLDS:
-            p = paper.get(method, {}).get(th)
+            p = PAPER["robustness"].get(method, {}).get(th)
             o = ours[th]
             cells.append(f"{o}" if p is None else f"{o} (paper {p}, {'ok' if consistent(o, p) else 'differs'})")
         rows.append(cells)
+    return rows
+
+
+def _robustness_section(rob):
+    rows = _count_rows(rob, ("analytic", "newton", "newton_delta_1e-8", "newton_delta_1e-10", "fast", "accurate"))
     inc = rob["by_distribution"]["increasing"]
     rows_inc = [[m] + [str(inc[m][th]) for th in THRESHOLDS]
                 for m in ("analytic", "newton", "newton_delta_1e-8", "fast", "accurate")]
     acc = rob["accurate"]
+    attainable = all(acc[t] <= PAPER["robustness"]["analytic"][t] or consistent(acc[t], PAPER["robustness"]["analytic"][t])
+                     for t in ("1e-16", "1e-15", "1e-14"))
     text = [
         "## 2. Robustness (Eq. 26)",
         "",
@@ -105,23 +172,20 @@ def _robustness_section(rob):
         "**Reading.** The `accurate` row is the exact inverse of the double y = PCHIP(t0), rounded: "
         f"even it has eps > 1e-16 in {acc['1e-16']} cases and eps > 1e-14 in {acc['1e-14']}. "
         "Those eps are the forward rounding of y, which no solver can undo (section 4 splits eps "
-        "into its two parts). The paper's analytic counts (10 / 2 / 0 above 1e-16 / 1e-15 / 1e-14) "
-        "are therefore not attainable in double precision with inputs of this kind; section 3 tests "
-        "what could explain them.",
+        "into its two parts). "
+        + (f"The paper's analytic counts ({_paper_counts('analytic', ('1e-16', '1e-15', '1e-14'))} above "
+           "1e-16 / 1e-15 / 1e-14) are therefore not attainable in double precision with inputs of this kind; "
+           "section 3 tests what could explain them." if not attainable else
+           "The exact inverse stays within the paper's analytic counts here."),
     ]
-    return "\n".join(text)
+    return "\n".join(text), attainable
 
 
-def _hypotheses_section(hyps, paper):
-    rows = []
-    verdict_lines = []
+def _hypothesis_rows(hyps):
+    rows, verdicts = [], []
     for h in hyps:
-        a, n, n8 = h["analytic"], h["newton"], h["newton_delta_1e-8"]
-        res = h["newton_residual_stop"]
-        ana_ok = all(consistent(a[t], paper["analytic"][t]) for t in ("1e-16", "1e-15", "1e-14"))
-        newt_ok = all(consistent(n[t], paper["newton"][t]) for t in ("1e-9", "1e-8", "1e-7"))
-        n8_ok = consistent(n8["1e-9"], paper["newton_delta_1e-8"]["1e-9"])
-        res_ok = all(consistent(res[t], paper["newton"][t]) for t in ("1e-9", "1e-8", "1e-7"))
+        a, n, n8, res = h["analytic"], h["newton"], h["newton_delta_1e-8"], h["newton_residual_stop"]
+        ana_ok, newt_ok, n8_ok, res_ok = hypothesis_verdict(h)
         rows.append([h["hypothesis"], str(h["flat_segments"]),
                      f"{a['1e-16']} / {a['1e-15']} / {a['1e-14']}",
                      f"{n['1e-9']} / {n['1e-8']} / {n['1e-7']}",
@@ -130,39 +194,51 @@ def _hypotheses_section(hyps, paper):
                      ("analytic " + ("yes" if ana_ok else "no")) + ", Newton " + ("yes" if newt_ok else "no")
                      + (" (delta 1e-8: yes)" if n8_ok else " (delta 1e-8: no)")
                      + (", residual stop: yes" if res_ok else "")])
-        verdict_lines.append((h["hypothesis"], ana_ok, newt_ok, n8_ok))
-    explains_newton = [v[0] for v in verdict_lines if v[2]]
-    explains_analytic = [v[0] for v in verdict_lines if v[1]]
+        verdicts.append((h["hypothesis"], ana_ok, newt_ok, n8_ok))
+    return rows, verdicts
+
+
+_HYP_HEADER = ["hypothesis", "x1 == x2", "analytic", "Newton", "Newton delta 1e-8", "residual stop",
+               "agrees with paper"]
+
+
+def _hypothesis_intro(samples):
+    return (f"Each row reruns Eq. (26) for the paper's two methods under one hypothesis ({samples} cases, "
+            "same seed, unordered inputs). Columns: cases with x1 == x2 (excluded, as in the paper); analytic "
+            f"counts above 1e-16 / 1e-15 / 1e-14 (paper {_paper_counts('analytic', ('1e-16', '1e-15', '1e-14'))}); "
+            f"Newton (delta 1e-9) above 1e-9 / 1e-8 / 1e-7 (paper {_paper_counts('newton', ('1e-9', '1e-8', '1e-7'))}); "
+            f"Newton with delta 1e-8 above 1e-9 (paper {PAPER['robustness']['newton_delta_1e-8']['1e-9']}); "
+            "Newton stopped on the residual |f| < delta instead of the step. 'yes' = every count agrees by "
+            "the Poisson rule of section 2.")
+
+
+def _tail_line(hyps):
+    return ("- Where Newton's eps > 1e-9 cases live, per hypothesis (cases; of them with t0 exactly 0 or 1; "
+            "of those with a flat tangent at that end, where y is a double root of the cubic and Newton "
+            "converges only linearly): " + "; ".join(
+                f"{h['hypothesis']}: {h['newton_tail']['cases']} / {h['newton_tail']['t0_at_end']} / "
+                f"{h['newton_tail']['flat_tangent_at_t0']}" for h in hyps) + ".")
+
+
+def _hypotheses_section(hyps):
+    rows, verdicts = _hypothesis_rows(hyps)
+    explains_newton = [v[0] for v in verdicts if v[2]]
+    explains_analytic = [v[0] for v in verdicts if v[1]]
     text = [
         "## 3. Why the counts differ: hypotheses and verdicts",
         "",
-        f"Each row reruns Eq. (26) for the paper's two methods under one hypothesis ({hyps[0]['samples']} cases, "
-        "same seed, unordered inputs). Columns: cases with x1 == x2 (excluded, as in the paper); analytic counts "
-        "above 1e-16 / 1e-15 / 1e-14 (paper 10 / 2 / 0); Newton (delta 1e-9) above 1e-9 / 1e-8 / 1e-7 "
-        "(paper 17 / 2 / 0); Newton with delta 1e-8 above 1e-9 (paper 23); Newton stopped on the residual "
-        "|f| < delta instead of the step. 'yes' = every count agrees by the Poisson rule of section 2.",
+        _hypothesis_intro(hyps[0]["samples"]),
+        " The rows in float32 and in x87 long double measure the platform (its float32 functions, its x87 "
+        "unit and library) and are in [machine.md](machine.md).",
         "",
-        _table(["hypothesis", "x1 == x2", "analytic", "Newton", "Newton delta 1e-8", "residual stop", "agrees with paper"],
-               rows),
+        _table(_HYP_HEADER, rows),
         "",
         "**Verdicts.**",
         "",
         "- Newton's counts are explained by: " + (", ".join(explains_newton) if explains_newton else "no hypothesis tested") + ".",
         "- The analytic counts are explained by: " + (", ".join(explains_analytic) if explains_analytic else
                                                      "no hypothesis tested (listed as unexplained below)") + ".",
-        "- Where Newton's eps > 1e-9 cases live, per hypothesis (cases; of them with t0 exactly 0 or 1; "
-        "of those with a flat tangent at that end, where y is a double root of the cubic and Newton "
-        "converges only linearly): " + "; ".join(
-            f"{h['hypothesis']}: {h['newton_tail']['cases']} / {h['newton_tail']['t0_at_end']} / "
-            f"{h['newton_tail']['flat_tangent_at_t0']}" for h in hyps) + ".",
-        "- x87 80-bit arithmetic shrinks every count, but the analytic method still exceeds 1e-16 in a large "
-        "fraction of cases; float32 makes everything far worse; the residual stopping rule makes Newton far worse.",
-        "- The x87 rows are the only counts here that depend on the CPU, not just on the code and the seed: "
-        "NumPy's long double acos, cos and cbrt run on glibc's x87 routines, whose transcendental "
-        "instructions are not required to round alike on every processor. The same code and seed gave "
-        "184591 analytic cases above 1e-16 in the last row on an Intel Xeon (results of commit 6d2fd6c), "
-        f"where this run gives {hyps[-1]['analytic']['1e-16']}; on an AMD EPYC every other count was "
-        "identical to the Xeon's.",
+        _tail_line(hyps),
     ]
     return "\n".join(text), explains_newton, explains_analytic
 
@@ -200,27 +276,32 @@ def _split_section(splits, rel):
 
 def _timing_section(t):
     rows = [["paper's C++ listing, compiled (" + t["compiler"] + ")", _fmt(t["newton_ns_per_call"], 1),
-             _fmt(t["analytic_ns_per_call"], 1), _fmt(t["analytic_over_newton"], 2), "2.0"]]
+             _fmt(t["analytic_ns_per_call"], 1), _fmt(t["analytic_over_newton"], 2),
+             f"{PAPER['analytic_over_newton']:g}"]]
     js = t["jax_scalar_ns_per_call"]
     rows.append([f"JAX jit scalar loop ({t['jax_scalar_calls']} calls)", _fmt(js["newton"], 1),
-                 _fmt(js["analytic"], 1), _fmt(t["jax_scalar_analytic_over_newton"], 2), "2.0"])
+                 _fmt(js["analytic"], 1), _fmt(t["jax_scalar_analytic_over_newton"], 2),
+                 f"{PAPER['analytic_over_newton']:g}"])
     b_rows = []
     for name in ("newton", "analytic", "fast", "accurate"):
         b_rows.append([name, _fmt(t["numpy_batched_ns_per_call"][name], 1),
                        _fmt(t["jax_batched_ns_per_call"][name], 1), _fmt(js[name], 1)])
-    ratio = t["analytic_over_newton"]
-    verdict = ("reproduces" if abs(ratio - 2.0) <= 0.3 else
-               f"does not reproduce: the compiled analytic method is {ratio:.2f}x the time of Newton here, not 2.0x")
+    ratio, paper = t["analytic_over_newton"], PAPER["analytic_over_newton"]
+    verdict = ("reproduces" if timing_agrees(ratio) else
+               f"does not reproduce: the compiled analytic method is {ratio:.2f}x the time of Newton here, "
+               f"not {paper:g}x")
     return "\n".join([
-        "## 5. Timing",
+        "## Timing",
         "",
         f"{t['calls']} calls per method cycling over {t['parameter_sets']} random parameter sets, one scalar "
         f"call at a time, on this machine ({t['cpu_count']} cores; one used). Newton with delta = 1e-9.",
         "",
         _table(["set-up", "Newton (ns/call)", "analytic (ns/call)", "analytic / Newton", "paper"], rows),
         "",
-        f"Verdict (rule: ratio within 0.3 of 2.0): {verdict}. Both methods run well under a microsecond, as "
-        "the paper says. Why the paper measured 2.0 is not tested here; plausible causes are the relative "
+        f"Verdict (rule: ratio within {TIMING_TOLERANCE:g} of {paper:g}): {verdict}. "
+        + ("Both methods run well under a microsecond, as the paper says. "
+           if max(t["newton_ns_per_call"], t["analytic_ns_per_call"]) < 1000 else "")
+        + "Why the paper measured its ratio is not tested here; plausible causes are the relative "
         "cost of the C library's pow, atan2, cos and sin against Newton's divisions on the paper's 2014 "
         "compiler, library and CPU, and its unpublished Newton loop. The JAX scalar loop is dominated by "
         "XLA's per-operation overhead on CPU and is shown for completeness only.",
@@ -233,69 +314,115 @@ def _timing_section(t):
 
 def _zoom_section(zoom):
     rows = [[tn, ends, crit, _fmt(b, 3) if b is not None else "> 12"] for tn, ends, crit, b in zoom]
-    hits = [r for r in zoom if r[3] is not None and abs(r[3] - 3.146) < 5e-4]
-    closest = min((r for r in zoom if r[3] is not None and r[3] == r[3]), key=lambda r: abs(r[3] - 3.146))
+    hits, closest = fig4_answer(zoom)
+    base = PAPER["fig4_base"]
     answer = ("Yes: " + "; ".join(f"{a}, {b} ends, {c}" for a, b, c, _ in hits)) if hits else (
-        f"No natural definition we tried gives 3.146. The closest is {closest[3]:.3f} "
+        f"No natural definition we tried gives {base:g}. The closest is {closest[3]:.3f} "
         f"({closest[0]} tangents, {closest[1]} ends, criterion '{closest[2]}').")
     return "\n".join([
-        "## 6. Fig. 4: where does 3.146 come from?",
+        "## 6. Fig. 4: where does the base come from?",
         "",
-        "The paper says 3.146 was the largest base with three decimals for which the regular cubic Hermite "
+        f"The paper says {base:g} was the largest base with three decimals for which the regular cubic Hermite "
         "through six breakpoints b^x did not cause a singularity. We computed, by bisection on b in steps "
         "of 0.001 (`pchip.study.figures.zoom_thresholds`), the largest safe base under each combination of a "
         "tangent rule, an end condition and a meaning of 'singularity':",
         "",
         _table(["tangents", "end condition", "singularity means", "largest safe base"], rows),
         "",
-        f"**Answer.** {answer} 3.146 lies just above pi (3.14159...); we found no construction that makes it "
-        "a threshold, and list it as unexplained.",
+        f"**Answer.** {answer}" + ("" if hits else " We list it as unexplained."),
     ])
 
 
 def render(data, zoom, figures_dir, results_dir):
-    """The whole report as Markdown."""
+    """REPORT.md (portable: nothing in it depends on the machine) as Markdown."""
     def rel(name):
         return os.path.relpath(os.path.join(figures_dir, name), results_dir)
 
     roots_text, roots_ok = _root_section(data["root_selection"])
-    hyp_text, explains_newton, explains_analytic = _hypotheses_section(
-        data["hypotheses"], data["robustness"]["paper"])
-    t = data["timing"]
-    ratio_ok = abs(t["analytic_over_newton"] - 2.0) <= 0.3
+    rob_text, attainable = _robustness_section(data["robustness"])
+    hyp_text, explains_newton, explains_analytic = _hypotheses_section(data["hypotheses"])
+    hits, _ = fig4_answer(zoom)
     unexplained = []
     if not explains_analytic:
-        unexplained.append("the analytic robustness counts (10 / 2 / 0 above 1e-16 / 1e-15 / 1e-14)")
+        unexplained.append("the analytic robustness counts "
+                           f"({_paper_counts('analytic', ('1e-16', '1e-15', '1e-14'))} above 1e-16 / 1e-15 / 1e-14)")
     if not explains_newton:
         unexplained.append("Newton's robustness counts")
-    if not ratio_ok:
-        unexplained.append(f"the timing ratio 2.0 (ours {t['analytic_over_newton']:.2f}, compiled C++)")
-    unexplained.append("the base 3.146 of Fig. 4 (section 6)")
+    if not hits:
+        unexplained.append(f"the base {PAPER['fig4_base']:g} of Fig. 4 (section 6)")
     figs = "\n".join(f"| Fig. {k} | ![fig{k}]({rel(f'fig{k}.png')}) |" for k in range(1, 7))
     return "\n\n".join([
         "# Reproduction report: Fridenfalk (2014), Section III and Figures 1-6",
         f"Generated by `python -m pchip reproduce` ({data['scale']} scale, seed {data['seed']}). "
-        "Every number below comes from `results/section3.json` of that run; the verdict rules are stated "
-        "in each section.",
+        "Every number below comes from `results/section3.json` of that run and is the same on every machine "
+        "(the paper's transcendental functions correctly rounded, inputs fixed by the seed); the verdict "
+        "rules are stated in each section. The rows that measure a machine (its own libm and SIMD, x87, "
+        "float32) and the timing are in [machine.md](machine.md).",
         "## Summary\n\n" + "\n".join([
             f"- Root selection: {'reproduces' if roots_ok else 'differs'} (section 1).",
             "- Robustness, Newton: " + ("explained by " + ", ".join(explains_newton) if explains_newton
                                          else "not reproduced") + " (sections 2-3).",
             "- Robustness, analytic: " + ("explained by " + ", ".join(explains_analytic) if explains_analytic
-                                           else "not reproduced; not attainable in double precision") + " (sections 2-3).",
-            f"- Timing ratio: {'reproduces' if ratio_ok else 'does not reproduce'} "
-            f"(ours {t['analytic_over_newton']:.2f}, paper 2.0; section 5).",
+                                           else "not reproduced" + ("; not attainable in double precision"
+                                                                    if not attainable else "")) + " (sections 2-3).",
+            "- Timing ratio: measured per machine ([machine.md](machine.md)).",
             "- Figures 1-6: reconstructed from the captions; each caption's claim is tested on the plotted data "
             "(`tests/test_figures.py`).",
-            "- Unexplained: " + "; ".join(unexplained) + ".",
+            "- Unexplained: " + ("; ".join(unexplained) if unexplained else "nothing") + ".",
         ]),
         roots_text,
-        _robustness_section(data["robustness"]),
+        rob_text,
         hyp_text,
         _split_section(data["error_split"], rel),
-        _timing_section(t),
+        "## 5. Timing\n\nTimes are a property of the machine that runs them: the compiled listing's "
+        "and JAX's timings, with the verdict on the paper's ratio, are in [machine.md](machine.md).",
         _zoom_section(zoom),
         "## 7. The figures\n\n| | |\n|---|---|\n" + figs,
+    ]) + "\n"
+
+
+def _platform_table(p):
+    rows = [[k, "--" if v is None else str(v)] for k, v in p.items()]
+    return _table(["", "this machine"], rows)
+
+
+def render_machine(machine, times, portable):
+    """machine.md: this machine's rows beside the portable ones, and its timing."""
+    pl = machine["platform_libm"]
+    rows, _ = _root_rows(pl["root_selection"])
+    cr_rows, _ = _root_rows(portable["root_selection"])
+    diff = []
+    for d in ("unordered", "increasing"):
+        a, b = pl["root_selection"][d]["counts"], portable["root_selection"][d]["counts"]
+        moved = sum(abs(a[k] - b[k]) for k in a) // 2
+        ra, rb = pl["robustness"][d]["analytic"], portable["robustness"]["by_distribution"][d]["analytic"]
+        diff.append([d, str(moved), _triple([ra[t] for t in ("1e-16", "1e-15", "1e-14")]),
+                     _triple([rb[t] for t in ("1e-16", "1e-15", "1e-14")])])
+    hyp_rows, verdicts = _hypothesis_rows(machine["hypotheses"])
+    explains = [v[0] for v in verdicts if v[1] or v[2]]
+    return "\n\n".join([
+        "# This machine's numbers",
+        f"Generated by `python -m pchip reproduce` ({machine['scale']} scale, seed {machine['seed']}) from "
+        "`results/machine.json` and `results/timing.json`. These rows measure the platform, so they differ "
+        "from machine to machine; the portable numbers are in [REPORT.md](REPORT.md).",
+        "## The platform\n\n" + _platform_table(machine["platform"]),
+        "## The analytic method with this machine's libm and SIMD\n\n"
+        "The portable report evaluates Poly3's pow, atan2, cos and sin correctly rounded. NumPy's own "
+        "functions, chosen by the CPU at run time (`numpy_simd` above), differ from the correctly rounded "
+        "ones in the last bit for some arguments, and the analytic method turns those bits into different "
+        "errors" + (" (the shares of its root branches do not move)" if all(r[1] == "0" for r in diff) else
+                    " and different root branches") + ":\n\n"
+        + _table(_ROOT_HEADER, rows) + "\n\n"
+        + _table(["inputs", "net change of the branch counts", "analytic > 1e-16 / 1e-15 / 1e-14 (this libm)",
+                  "correctly rounded (REPORT)"], diff),
+        "## Hypotheses that measure the platform\n\n" + _hypothesis_intro(machine["hypotheses"][0]["samples"])
+        + "\n\n" + _table(_HYP_HEADER, hyp_rows) + "\n\n"
+        + "- Explained by these rows: " + (", ".join(explains) if explains else "nothing") + ".\n"
+        + _tail_line(machine["hypotheses"]) + "\n"
+        "- x87 long double results depend on the CPU and its C library, not just on the code and the seed: "
+        "NumPy's long double pow, atan2, cos and sin run on the C library's x87 routines, and float32 on "
+        "NumPy's own float32 code, both chosen per platform.",
+        _timing_section(times),
     ]) + "\n"
 
 
@@ -305,32 +432,44 @@ def _pct_pair(u):
 
 
 def readme_summary(data):
-    """The short results list for the README (between its results markers)."""
-    rs, rob, t = data["root_selection"], data["robustness"], data["timing"]
+    """The short results list for the README (between its results markers), portable numbers only."""
+    rs, rob = data["root_selection"], data["robustness"]
     hyps = {h["hypothesis"]: h for h in data["hypotheses"]}
     q = hyps.get("15-bit rand()/(RAND_MAX+1) inputs")
     split = data["error_split"]["unordered"]["methods"]
+    roots_ok = all(roots_agree(rs[d], PAPER["root_selection"][d]) for d in ("unordered", "increasing"))
+    newton_ok = all(consistent(rob["newton"][t], PAPER["robustness"]["newton"][t]) for t in ("1e-9", "1e-8", "1e-7"))
+    analytic_ok = all(consistent(rob["analytic"][t], PAPER["robustness"]["analytic"][t])
+                      for t in ("1e-16", "1e-15", "1e-14"))
+    explains_analytic = [h["hypothesis"] for h in data["hypotheses"] if hypothesis_verdict(h)[0]]
+    explains_newton = [h["hypothesis"] for h in data["hypotheses"] if hypothesis_verdict(h)[1]]
+    hits, closest = fig4_answer(data["fig4_base"])
     lines = [
-        f"* **Root selection reproduces** ({rs['unordered']['samples']} cases each): t1 / t2 / t3 = "
-        f"{rs['unordered']['t1_of_t1_t2']:.2f} / {rs['unordered']['t2_of_t1_t2']:.2f} / {rs['unordered']['t3']:.3f} % "
-        "on unordered inputs (paper 4 / 96 / ~0.1) and "
+        f"* **Root selection {'reproduces' if roots_ok else 'differs'}** ({rs['unordered']['samples']} cases each): "
+        f"t1 / t2 / t3 = {rs['unordered']['t1_of_t1_t2']:.2f} / {rs['unordered']['t2_of_t1_t2']:.2f} / "
+        f"{rs['unordered']['t3']:.3f} % on unordered inputs (paper {_paper_roots('unordered')}) and "
         f"{rs['increasing']['t1_of_t1_t2']:.2f} / {rs['increasing']['t2_of_t1_t2']:.2f} / {rs['increasing']['t3']:.3f} % "
-        "on increasing inputs (paper 44 / 56 / ~0.4).",
-        f"* **Newton's robustness counts** ({rob['samples']} cases): with NumPy's uniforms, "
-        f"{rob['newton']['1e-9']} / {rob['newton']['1e-8']} / {rob['newton']['1e-7']} cases above 1e-9 / 1e-8 / 1e-7 "
-        "(paper 17 / 2 / 0)."
+        f"on increasing inputs (paper {_paper_roots('increasing')}).",
+        f"* **Newton's robustness counts {'agree' if newton_ok else 'differ'}"
+        + ("" if newton_ok or not explains_newton else
+           f" with NumPy's uniforms; {', '.join(explains_newton)} explain them") + f"** ({rob['samples']} cases): "
+        f"with NumPy's uniforms, {rob['newton']['1e-9']} / {rob['newton']['1e-8']} / {rob['newton']['1e-7']} "
+        f"cases above 1e-9 / 1e-8 / 1e-7 (paper {_paper_counts('newton', ('1e-9', '1e-8', '1e-7'))})."
         + (f" With 15-bit `rand()/(RAND_MAX+1)` inputs: {q['newton']['1e-9']} / {q['newton']['1e-8']} / "
-           f"{q['newton']['1e-7']}, and {q['newton_delta_1e-8']['1e-9']} with delta = 1e-8 (paper 23). Of those "
+           f"{q['newton']['1e-7']}, and {q['newton_delta_1e-8']['1e-9']} with delta = 1e-8 "
+           f"(paper {PAPER['robustness']['newton_delta_1e-8']['1e-9']}). Of those "
            f"{q['newton_tail']['cases']} cases, {q['newton_tail']['flat_tangent_at_t0']} have t0 exactly at an end "
            "(inputs on a 1/32768 grid) with a flat tangent there: a double root, where Newton converges only "
            "linearly." if q else ""),
-        f"* **The analytic method's counts do not reproduce**: {rob['analytic']['1e-16']} / {rob['analytic']['1e-15']} / "
-        f"{rob['analytic']['1e-14']} cases above 1e-16 / 1e-15 / 1e-14 (paper 10 / 2 / 0). Even the exact inverse "
-        f"of the rounded y exceeds 1e-16 in {rob['accurate']['1e-16']} cases, so the paper's counts are not "
-        "attainable in double precision; x87 80-bit arithmetic, float32 and 15-bit inputs do not explain them.",
-        f"* **Timing does not reproduce**: the paper's own C++ listing, compiled ({t['compiler']}), takes "
-        f"{t['newton_ns_per_call']:.1f} ns per Newton call and {t['analytic_ns_per_call']:.1f} ns per analytic call, "
-        f"a ratio of {t['analytic_over_newton']:.2f} (paper 2.0); both are well under a microsecond, as the paper says.",
+        f"* **The analytic method's counts {'agree' if analytic_ok else 'do not reproduce'}**: "
+        f"{rob['analytic']['1e-16']} / {rob['analytic']['1e-15']} / {rob['analytic']['1e-14']} cases above "
+        f"1e-16 / 1e-15 / 1e-14 with a correctly rounded libm "
+        f"(paper {_paper_counts('analytic', ('1e-16', '1e-15', '1e-14'))}). Even the exact inverse of the rounded y "
+        f"exceeds 1e-16 in {rob['accurate']['1e-16']} cases"
+        + (", so the paper's counts are not attainable in double precision" if rob['accurate']['1e-16'] >
+           PAPER["robustness"]["analytic"]["1e-16"] else "")
+        + ("; " + ", ".join(explains_analytic) + " explain them." if explains_analytic else
+           "; no float64 hypothesis tested explains them (the x87 and float32 rows are in results/machine.md)."),
         f"* **Accuracy, beyond the paper** ({data['error_split']['unordered']['samples']} cases against mpmath): "
         "within 1 ulp of the exact inverse (% correctly rounded, i.e. within 0.5 ulp, in brackets) in "
         f"{_pct_pair(split['analytic']['ulps'])} of cases for the analytic method (worst "
@@ -338,13 +477,21 @@ def readme_summary(data):
         f"(worst {split['newton']['ulps']['max']:.3g}), {_pct_pair(split['fast']['ulps'])} for this "
         f"project's `fast` (worst {split['fast']['ulps']['max']:.3g}) and "
         f"{_pct_pair(split['accurate']['ulps'])} for `accurate` (worst {split['accurate']['ulps']['max']:.3g}).",
-        "* **Fig. 4's base 3.146** is not explained by any of 24 natural readings (report, section 6).",
+        (f"* **Fig. 4's base {PAPER['fig4_base']:g}** is "
+         + (f"explained by {len(hits)} of {len(data['fig4_base'])} readings" if hits else
+            f"not explained by any of {len(data['fig4_base'])} natural readings (closest {closest[3]:.3f})")
+         + " (report, section 6)."),
+        "* **Timing** is a property of the machine: the verdict on the paper's ratio, for the machine that "
+        "made these results, is in `results/machine.md`.",
     ]
     return "\n".join(lines)
 
 
-def replace_block(text, name, body):
-    """Replace the text between <!-- name:start --> and <!-- name:end --> markers."""
+def replace_block(text, name, body, source="the text"):
+    """Replace the text between <!-- name:start --> and <!-- name:end --> markers;
+    ValueError naming ``source`` when they are missing."""
     start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
+    if start not in text or end not in text or text.index(start) > text.index(end):
+        raise ValueError(f"{source} has no generated block: add the lines {start} and {end}")
     a, b = text.index(start) + len(start), text.index(end)
     return text[:a] + "\n" + body.strip("\n") + "\n" + text[b:]

@@ -2,26 +2,39 @@
 
 Writes into ``OUT/results/`` and ``OUT/figures/`` (see :mod:`pchip.study.paths`):
 
-* ``section3.json`` -- root selection, robustness (Eq. 26), the hypotheses
-  for the discrepancies, the error split, and the timing block;
-* ``timing.json`` -- the timings alone (machine-dependent);
-* ``REPORT.md`` -- the paper's numbers and ours side by side;
-* ``fig1..fig6.png/.pdf`` and the study's figures.
+* ``section3.json`` -- the portable numbers: root selection, robustness
+  (Eq. 26), the float64 hypotheses for the discrepancies, the error split,
+  every analytic count with a correctly rounded libm;
+* ``machine.json`` -- the rows that measure this machine (its own libm and
+  SIMD, x87 long double, float32) and the platform record;
+* ``timing.json`` -- the timings and the platform record;
+* ``REPORT.md`` (portable) and ``machine.md`` (this machine's rows, and how
+  they differ from the portable ones);
+* ``fig1..fig6.png/.pdf``, the study's and the camera's figures.
 
-Everything except the timings is deterministic: seeds are fixed, and two runs
-give byte-identical files apart from ``timing.json`` and the ``timing`` block
-of ``section3.json``.
+Seeds are fixed and the portable numbers are the same on every machine.
+Everything is written into a staging folder inside OUT first and published
+at the end, so an interrupted or failed run leaves every existing output as
+it was.  A figure whose fresh drawing differs from the existing file by no
+more than :data:`pchip.study.compare.IMAGE_TOLERANCE` (the LPCHIP figures
+plot NumPy's exp and log, whose last bits depend on the CPU) is left as it
+was, with its PDF.  A full run then rewrites the generated block of
+OUT/README.md, where that file exists.
 """
 from __future__ import annotations
 
 import json
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
 from .. import camera
-from . import camera_figures, experiments, figures, paths, report, timing
+from . import camera_figures, compare, experiments, figures, paths, platform_record, report, timing
 from .publish import write_json, write_text
 
-__all__ = ["SCALES", "SEED", "CAMERA_EXAMPLES", "section3", "camera_figures_to", "run", "render_report"]
+__all__ = ["SCALES", "SEED", "CAMERA_EXAMPLES", "section3", "machine_rows", "camera_figures_to", "run",
+           "render_report", "render_readme"]
 
 #: Sample sizes: the paper's scale, and a quick run (< 90 s on 2 cores).
 SCALES = {
@@ -34,7 +47,7 @@ SEED = 20140513
 
 
 def section3(scale, progress=True):
-    """Run the Section III experiments at ``scale`` ("full" or "quick")."""
+    """Run the portable Section III experiments at ``scale`` ("full" or "quick")."""
     n = SCALES[scale]
     roots = {d: experiments.root_selection(d, n["roots"], seed=SEED, progress=progress)
              for d in ("unordered", "increasing", "sorted")}
@@ -43,13 +56,28 @@ def section3(scale, progress=True):
            for d in ("unordered", "increasing")}
     robustness = {**rob["unordered"], "paper": experiments.PAPER_ROBUSTNESS,
                   "by_distribution": rob}
-    hyps = experiments.hypotheses(n["hypotheses"], seed=SEED, progress=progress)
+    hyps = experiments.hypotheses(n["hypotheses"], seed=SEED, which="portable", progress=progress)
     splits = {d: experiments.error_split(d, n["split"], seed=SEED, progress=progress)
               for d in ("unordered", "increasing")}
-    return {"scale": scale, "seed": SEED, "root_selection": roots, "robustness": robustness,
-            "hypotheses": hyps,
+    return {"scale": scale, "seed": SEED, "libm": "correctly-rounded", "root_selection": roots,
+            "robustness": robustness, "hypotheses": hyps,
+            "fig4_base": [list(row) for row in figures.zoom_thresholds()],
             "error_split": {d: {k: v for k, v in s.items() if k != "arrays"} for d, s in splits.items()},
             }, splits
+
+
+def machine_rows(scale, progress=True):
+    """The rows that measure this machine: the analytic method with NumPy's own
+    libm and SIMD, and the float32 and long double hypotheses."""
+    n = SCALES[scale]
+    roots = {d: experiments.root_selection(d, n["roots"], seed=SEED, libm="platform", progress=progress)
+             for d in ("unordered", "increasing")}
+    rob = {d: experiments.robustness(d, n["robustness"], seed=SEED, libm="platform", methods=("analytic",),
+                                     progress=progress)
+           for d in ("unordered", "increasing")}
+    hyps = experiments.hypotheses(n["hypotheses"], seed=SEED, which="machine", progress=progress)
+    return {"scale": scale, "seed": SEED, "platform": platform_record.describe(),
+            "platform_libm": {"root_selection": roots, "robustness": rob}, "hypotheses": hyps}
 
 
 #: The camera examples drawn by ``reproduce`` (pchip/examples/*.json -> figures/camera_*).
@@ -68,46 +96,101 @@ def camera_figures_to(figures_dir):
     return written
 
 
+def _publish(stage, out):
+    """Move every file of ``stage`` to the same place under ``out``; a figure
+    within the tolerance of the existing one keeps the existing one (PNG,
+    its PDF, or a GIF).  Returns the paths written."""
+    files = sorted(p.relative_to(stage) for p in stage.rglob("*") if p.is_file())
+    keep = set()
+    for rel in files:
+        old, new = out / rel, stage / rel
+        if rel.suffix in (".png", ".gif") and old.exists() and old.read_bytes() != new.read_bytes() \
+                and compare.images_match(old, new):
+            keep |= {rel, rel.with_suffix(".pdf")}
+    written = []
+    for rel in files:
+        if rel in keep:
+            continue
+        (out / rel).parent.mkdir(parents=True, exist_ok=True)
+        os.replace(stage / rel, out / rel)
+        written.append(out / rel)
+    return written
+
+
 def run(scale="full", out=None, progress=True):
     """Every experiment and figure under ``out`` (:mod:`pchip.study.paths`); returns the paths written."""
     if scale not in SCALES:
         raise ValueError(f"scale must be one of {sorted(SCALES)}, got {scale!r}")
     out = Path(paths.default_out(scale) if out is None else out)
-    results_dir, figures_dir = paths.results(out), paths.figures(out)
-    for folder in (results_dir, figures_dir):
-        folder.mkdir(parents=True, exist_ok=True)
-    written = figures.write_all(figures_dir, progress=progress)
-    written += camera_figures_to(figures_dir)
-    data, splits = section3(scale, progress=progress)
-    written += figures.save(figures.ulp_histogram(splits), figures_dir / "study_ulp_histogram")
-    written += figures.save(figures.error_vs_conditioning(splits), figures_dir / "study_error_vs_conditioning")
-    n = SCALES[scale]
-    times = timing.timing(n["calls"], n["jax_calls"], batch=n["batch"], seed=SEED, progress=progress)
-    data["timing"] = times
-    write_json(results_dir / "timing.json", times)
-    write_json(results_dir / "section3.json", data)
-    written += [results_dir / "timing.json", results_dir / "section3.json"]
-    return written + render_report(out)
+    out.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(prefix=".reproduce-", dir=out))
+    try:
+        results_dir, figures_dir = paths.results(stage), paths.figures(stage)
+        for folder in (results_dir, figures_dir):
+            folder.mkdir()
+        figures.write_all(figures_dir, progress=progress)
+        camera_figures_to(figures_dir)
+        data, splits = section3(scale, progress=progress)
+        figures.save(figures.ulp_histogram(splits), figures_dir / "study_ulp_histogram")
+        figures.save(figures.error_vs_conditioning(splits), figures_dir / "study_error_vs_conditioning")
+        machine = machine_rows(scale, progress=progress)
+        n = SCALES[scale]
+        times = timing.timing(n["calls"], n["jax_calls"], batch=n["batch"], seed=SEED, progress=progress)
+        times = {"scale": scale, "platform": machine["platform"], **times}
+        write_json(results_dir / "section3.json", data)
+        write_json(results_dir / "machine.json", machine)
+        write_json(results_dir / "timing.json", times)
+        _render(stage, stage)
+        written = _publish(stage, out)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+    if scale == "full":
+        written += render_readme(out)
+    return written
+
+
+def _load(path):
+    if not path.exists():
+        raise FileNotFoundError(f"{path} not found: run `python -m pchip reproduce` first")
+    try:
+        return json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError):
+        raise ValueError(f"{path} is not valid JSON: rerun `python -m pchip reproduce`") from None
+
+
+def _render(source, target):
+    """REPORT.md and machine.md in ``target``/results from the JSON files in ``source``/results."""
+    results = paths.results(source)
+    data = _load(results / "section3.json")
+    machine, times = _load(results / "machine.json"), _load(results / "timing.json")
+    try:
+        text = report.render(data, data["fig4_base"], paths.figures(target), paths.results(target))
+        machine_text = report.render_machine(machine, times, data)
+    except (KeyError, TypeError, IndexError) as exc:
+        raise ValueError(f"{results} does not hold the results of `python -m pchip reproduce` "
+                         f"(missing or malformed: {exc}); rerun it") from None
+    written = [write_text(paths.results(target) / "REPORT.md", text),
+               write_text(paths.results(target) / "machine.md", machine_text)]
+    return written
 
 
 def render_report(out=None):
-    """(Re)write OUT/results/REPORT.md from the section3.json already there, and
-    after a full-scale run the generated block of OUT/README.md where it exists;
-    returns the paths written."""
+    """(Re)write OUT/results/REPORT.md and machine.md from the JSON results there; returns the paths."""
     out = Path(paths.DEFAULT_OUT if out is None else out)
-    results_dir, figures_dir = paths.results(out), paths.figures(out)
-    source = results_dir / "section3.json"
-    if not source.exists():
-        raise FileNotFoundError(f"{source} not found: run `python -m pchip reproduce` first")
-    try:
-        data = json.loads(source.read_text())
-    except (json.JSONDecodeError, UnicodeDecodeError):
-        raise ValueError(f"{source} is not valid JSON: rerun `python -m pchip reproduce`") from None
-    path = results_dir / "REPORT.md"
-    write_text(path, report.render(data, figures.zoom_thresholds(), figures_dir, results_dir))
-    written = [path]
+    return _render(out, out)
+
+
+def render_readme(out=None):
+    """Rewrite the generated block of OUT/README.md from OUT/results (full scale only;
+    nothing when there is no README).  Returns the paths written."""
+    out = Path(paths.DEFAULT_OUT if out is None else out)
     readme = paths.readme(out)
-    if data.get("scale") == "full" and readme.exists():
-        write_text(readme, report.replace_block(readme.read_text(), "results", report.readme_summary(data)))
-        written.append(readme)
-    return written
+    if not readme.exists():
+        return []
+    data = _load(paths.results(out) / "section3.json")
+    if data.get("scale") != "full":
+        raise ValueError(f"{paths.results(out)} holds {data.get('scale')}-scale results: "
+                         "README's block is rendered from a full run only")
+    text = readme.read_text()
+    new = report.replace_block(text, "results", report.readme_summary(data), source=readme)
+    return [write_text(readme, new)] if new != text else []

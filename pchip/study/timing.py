@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import paper
+from .experiments import PAPER
 from .sampling import sample
 
 __all__ = ["PARAMETER_SETS", "LISTING", "parameters", "compiler", "build_listing", "run_listing",
@@ -63,12 +64,15 @@ def build_listing(directory):
     """Compile the paper's listing into ``directory``; returns the executable's path."""
     cxx = compiler()
     if cxx is None:
-        raise RuntimeError("no C++ compiler found (set CXX): the compiled timing needs one")
+        raise OSError("no C++ compiler found (set CXX): the compiled timing needs one")
     exe = Path(directory) / "paper_listing"
     source = Path(directory) / "paper_listing.cpp"
     source.write_text(LISTING.read_text())
-    subprocess.run([cxx, "-O2", "-std=c++11", "-o", str(exe), str(source)], check=True,
-                   capture_output=True, text=True)
+    done = subprocess.run([cxx, "-O2", "-std=c++11", "-o", str(exe), str(source)],
+                          capture_output=True, text=True)
+    if done.returncode:
+        first = (done.stderr.strip().splitlines() or ["no message"])[0]
+        raise OSError(f"compiling the paper's listing with {cxx} failed (exit {done.returncode}): {first}")
     return exe
 
 
@@ -188,7 +192,7 @@ def timing(calls, jax_calls, batch=1_000_000, seed=0, progress=False):
         "newton_ns_per_call": compiled["newton"],
         "analytic_ns_per_call": compiled["analytic"],
         "analytic_over_newton": compiled["analytic"] / compiled["newton"],
-        "paper_analytic_over_newton": 2.0,
+        "paper_analytic_over_newton": PAPER["analytic_over_newton"],
         "compiler": f"{compiled['compiler']} {compiled['flags']}".strip(),
         "cpu_count": os.cpu_count(),
         "jax_scalar_calls": int(jax_calls),

@@ -1,0 +1,59 @@
+"""``python -m pchip verify``: regenerate everything and compare it with what is committed.
+
+Every portable number must come out exactly and every figure within
+:data:`pchip.study.compare.IMAGE_TOLERANCE`; the machine files are listed,
+not compared; README's generated block must agree with the committed
+results.  Any difference or missing file makes the check fail.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from . import compare, paths, report, reproduce
+
+__all__ = ["FAILING", "check", "render_table"]
+
+#: Statuses that fail the check.
+FAILING = ("DIFFERS", "MISSING")
+
+
+def _files(root):
+    root = Path(root)
+    return {str(p.relative_to(root)) for folder in (paths.results(root), paths.figures(root)) if folder.is_dir()
+            for p in folder.rglob("*") if p.is_file() and not p.name.startswith(".")}
+
+
+def _readme_row(committed):
+    readme, results = paths.readme(committed), paths.results(committed) / "section3.json"
+    if not readme.exists() or not results.exists():
+        return ("README.md", "summary", "MISSING", "README.md or results/section3.json")
+    text = readme.read_text()
+    data = json.loads(results.read_text())
+    expected = report.replace_block(text, "results", report.readme_summary(data), source=readme)
+    return ("README.md", "summary", "same" if expected == text else "DIFFERS",
+            "" if expected == text else "its generated block is not the committed results': run `make readme`")
+
+
+def check(committed=None, fresh=None, regenerate=True, progress=True):
+    """Rows (file, kind, status, detail) comparing ``committed`` (default the
+    current directory) with ``fresh`` (default build/verify), after
+    regenerating the full results into ``fresh`` when ``regenerate``."""
+    committed = Path(paths.DEFAULT_OUT if committed is None else committed)
+    fresh = Path(paths.VERIFY_OUT if fresh is None else fresh)
+    if regenerate:
+        reproduce.run("full", fresh, progress=progress)
+    names = sorted(_files(committed) | _files(fresh))
+    if not names:
+        raise FileNotFoundError(f"no results or figures under {committed} or {fresh}")
+    return compare.compare_trees(committed, fresh, names) + [_readme_row(committed)]
+
+
+def render_table(rows):
+    """The rows as a plain-text table, and a closing line with the counts."""
+    widths = [max(len(str(r[i])) for r in rows + [("file", "kind", "status", "detail")]) for i in range(4)]
+    lines = ["  ".join(h.ljust(w) for h, w in zip(("file", "kind", "status", "detail"), widths))]
+    lines += ["  ".join(str(c).ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
+    bad = [r for r in rows if r[2] in FAILING]
+    lines.append(f"{len(rows) - len(bad)} matched, {len(bad)} failed" if bad else f"{len(rows)} matched, 0 failed")
+    return "\n".join(lines)
