@@ -35,7 +35,10 @@ import sys
 import time
 from pathlib import Path
 
+import jax
 import numpy as np
+
+jax.config.update("jax_enable_x64", True)      # pchip.jax computes in float64
 
 
 def cpu_name():
@@ -52,6 +55,7 @@ ONE_CORE = """
 import os, sys
 os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
 import numpy as np, jax, jax.numpy as jnp
+jax.config.update("jax_enable_x64", True)
 from pchip import jax as pj, paper
 from pchip.study.sampling import sample
 from pchip.study.timing import median_seconds

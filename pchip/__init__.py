@@ -18,7 +18,7 @@ piecewise     the curve inverse kernel: segment search plus the segment's invers
 spline        keyframe curves: uniform or non-uniform PCHIP, LPCHIP, their inverse
 validation    argument checks (real numbers only)
 doubledouble  error-free transformations for the certified solver
-jax, fusible  the JAX backend (enables float64 on import)
+jax, fusible  the JAX backend (float64: needs JAX's 64-bit mode, changes no JAX setting)
 reference     exact ground truth with mpmath
 symbolic      the sympy derivation of Eqs. (12)-(25)
 

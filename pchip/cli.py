@@ -23,23 +23,18 @@ __all__ = ["build_parser", "main"]
 DESCRIPTION = """\
 Reproduce Fridenfalk (2014), "A Solution to Inverse Interpolation in Computer
 Graphics", and use its inverse PCHIP.
-
-commands:
-  reproduce   run every experiment of Section III and draw Figures 1-6
-              (OUT/results and OUT/figures; --quick for a run of about a minute,
-              written to build/quick unless --out is given)
-  report      rewrite OUT/results/REPORT.md from the section3.json there
-  figures     draw Figures 1-6 only (OUT/figures/fig1.png ... fig6.pdf)
-  camera      sample a keyframed target camera at a frame rate (CSV, plots)
-  verify      regenerate the full results into build/verify and compare them
-              with the committed ones (numbers exactly, figures within a tolerance)
-  readme      rewrite README.md's generated block from results/section3.json
-  shard       root selection and robustness counts on every local JAX device
-              (the billion-sample scale-out; GPUs or many CPU devices)
-
-OUT is the current directory unless --out DIR is given.
-Run "python -m pchip COMMAND --help" for the options of a command.
 """
+
+EPILOG = """\
+OUT is the current directory unless --out DIR is given (a quick reproduce:
+build/quick). Run "{prog} COMMAND --help" for the options of a command.
+"""
+
+
+def _program_name():
+    """'pchip' for the console script, 'python -m pchip' for the module."""
+    name = Path(sys.argv[0]).name if sys.argv and sys.argv[0] else ""
+    return "python -m pchip" if name in ("", "__main__.py", "-c") else name
 
 
 # --- argument types (argparse reports their ValueError as a usage error) ------
@@ -145,13 +140,14 @@ def _camera(args):
         camera_figures.animate(path, args.fps, args.animate)
 
 
-def build_parser():
-    parser = argparse.ArgumentParser(prog="python -m pchip", description=DESCRIPTION,
+def build_parser(prog=None):
+    prog = prog or _program_name()
+    parser = argparse.ArgumentParser(prog=prog, description=DESCRIPTION, epilog=EPILOG.format(prog=prog),
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"pchip {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", title="commands")
 
-    p = sub.add_parser("reproduce", help="every experiment and figure of the paper",
+    p = sub.add_parser("reproduce", help="every experiment of Section III and every figure (--quick: a minute)",
                        description="Run the Section III experiments (root selection, robustness, "
                                    "hypotheses, error split, timing) and draw every figure.")
     p.add_argument("--quick", action="store_true",
@@ -162,14 +158,14 @@ def build_parser():
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.set_defaults(func=_reproduce)
 
-    p = sub.add_parser("report", help="rewrite REPORT.md from section3.json",
+    p = sub.add_parser("report", help="rewrite REPORT.md and machine.md from the JSON results",
                        description="Render OUT/results/REPORT.md from an existing "
                                    "OUT/results/section3.json (no experiment is rerun).")
     p.add_argument("--out", metavar="DIR", type=Path,
                    help="use DIR/results and DIR/figures (default: the current directory)")
     p.set_defaults(func=_report)
 
-    p = sub.add_parser("figures", help="draw Figures 1-6 (PNG and PDF)",
+    p = sub.add_parser("figures", help="draw Figures 1-6 only (PNG and PDF)",
                        description="Draw fig1..fig6 as .png and .pdf into OUT/figures.")
     p.add_argument("--out", metavar="DIR", type=Path,
                    help="write DIR/figures (default: the current directory)")
@@ -196,7 +192,7 @@ def build_parser():
                                                          "(default: the current directory)")
     p.set_defaults(func=_readme)
 
-    p = sub.add_parser("shard", help="Section III counts sharded over all local JAX devices",
+    p = sub.add_parser("shard", help="the Section III counts on every local JAX device (the 1e9 scale-out)",
                        description="Root-selection percentages and robustness counts of Eq. (26), "
                                    "drawn with jax.random on every local device (shard_map) and summed. "
                                    "For several CPU devices set "
@@ -209,7 +205,7 @@ def build_parser():
                    help="cases per device per step (at most 2^24)")
     p.set_defaults(func=_shard)
 
-    p = sub.add_parser("camera", help="sample a keyframed camera path at a frame rate",
+    p = sub.add_parser("camera", help="sample a keyframed camera path at a frame rate (CSV, plots)",
                        description="Read KEYS.json, invert the time channel by inverse PCHIP and write "
                                    "one CSV row per frame; optionally plot the path.")
     p.add_argument("keys", metavar="KEYS.json", help='{"keyframes": [{"time": s, "position": [x, y, z], '

@@ -24,12 +24,8 @@ NumPy has no fusion to keep, so the NumPy path divides with ``/``.
 """
 from __future__ import annotations
 
-import jax
-
-jax.config.update("jax_enable_x64", True)
-
-import jax.numpy as jnp  # noqa: E402
-from jax import lax  # noqa: E402
+import jax.numpy as jnp
+from jax import lax
 
 __all__ = ["reciprocal"]
 

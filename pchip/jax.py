@@ -1,9 +1,21 @@
 """The JAX backend: the project's inverse PCHIP and the paper's two solvers.
 
-Importing this module enables 64-bit floats in JAX
-(``jax.config.update("jax_enable_x64", True)``) before any array is made:
-every function here is float64 by design, and JAX would otherwise silently
-compute in float32.  Import it before creating JAX arrays of your own.
+Everything here computes in float64, and JAX computes in float32 unless its
+64-bit mode is on.  Importing this module changes no JAX setting (JAX's
+documentation leaves the flag to the program, set once at its start); a
+function called while 64-bit mode is off raises a ``RuntimeError`` that says
+how to turn it on::
+
+    import jax
+    jax.config.update("jax_enable_x64", True)      # at the start of the program
+    # or, for one block only:
+    with jax.enable_x64(True):
+        t = pchip.jax.inverse(x0, x1, x2, x3, y)
+
+Why an error rather than a scoped switch inside each call: inside a user's
+``jit``, ``grad`` or ``vmap`` the arrays are already traced in the user's
+precision, and a library that turned 64-bit on for its own part would mix
+float32 and float64 in one computation behind the user's back.
 
 * :func:`inverse` -- the same solver as :func:`pchip.inverse` (one source,
   :func:`pchip.solver.solve`, traced with ``jax.numpy``), jit-compiled,
@@ -53,12 +65,9 @@ from __future__ import annotations
 import functools
 
 import jax
-
-jax.config.update("jax_enable_x64", True)
-
-import jax.numpy as jnp  # noqa: E402
-import numpy as np  # noqa: E402
-from jax import lax  # noqa: E402
+import jax.numpy as jnp
+import numpy as np
+from jax import lax
 
 from . import paper as _paper  # noqa: E402
 from .backend import NUMPY  # noqa: E402
@@ -68,9 +77,20 @@ from .solver import DEFAULT_METHOD, check_method, solve, solve_hermite  # noqa: 
 from .piecewise import InverseTables, curve_inverse  # noqa: E402
 from .validation import real_array  # noqa: E402
 
-__all__ = ["JaxBackend", "BACKEND", "COMPILER_OPTIONS", "pchip_value", "inverse_kernel", "inverse",
+__all__ = ["X64_HELP", "require_x64", "JaxBackend", "BACKEND", "COMPILER_OPTIONS", "pchip_value", "inverse_kernel", "inverse",
            "hermite_inverse_kernel", "inverse_hermite", "real_jax_array", "paper_poly3",
            "paper_poly3_code", "paper_newton", "spline_inverse"]
+
+X64_HELP = ("pchip.jax computes in float64, but JAX's 64-bit mode is off: call "
+            "jax.config.update('jax_enable_x64', True) at the start of your program, "
+            "or run the call inside `with jax.enable_x64(True):`")
+
+
+def require_x64():
+    """Raise RuntimeError (saying how to enable it) unless JAX's 64-bit mode is on."""
+    if jax.dtypes.canonicalize_dtype(jnp.float64) != jnp.float64:
+        raise RuntimeError(X64_HELP)
+
 
 _SIGN_OFF = 0x7FFFFFFFFFFFFFFF
 
@@ -277,6 +297,7 @@ def pchip_value(x0, x1, x2, x3, t):
 def inverse_kernel(x0, x1, x2, x3, y, method):
     """The inverse on float64 arrays of one shape, unjitted and unchecked (to
     trace inside a caller's loop), differentiable by the implicit function theorem."""
+    require_x64()
     return solve(BACKEND, x0, x1, x2, x3, y, method=method)
 
 
@@ -334,7 +355,9 @@ def _jit_outermost(static_argnames):
 
 
 def real_jax_array(name, a):
-    """``a`` as a float64 JAX array; TypeError naming ``name`` unless it is real."""
+    """``a`` as a float64 JAX array; TypeError naming ``name`` unless it is real
+    (RuntimeError when JAX's 64-bit mode is off, see :func:`require_x64`)."""
+    require_x64()
     if isinstance(a, (jax.Array, jax.core.Tracer)):
         if not (jnp.issubdtype(a.dtype, jnp.floating) or jnp.issubdtype(a.dtype, jnp.integer)
                 or a.dtype == jnp.bool_):
@@ -396,6 +419,7 @@ def inverse_hermite(x1, x2, m1, m2, y, *, method=DEFAULT_METHOD):
 
 def paper_poly3(x0, x1, x2, x3, y):
     """Fig. 11 (InvPCHIP_Poly3) traced in JAX, from the mirror's own code."""
+    require_x64()
     return _paper.inv_pchip_poly3.kernel(BACKEND, x0, x1, x2, x3, y)
 
 
@@ -406,6 +430,7 @@ def paper_poly3_code(x0, x1, x2, x3, y):
 
 def paper_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=_paper.NEWTON_MAX_ITER):
     """Eqs. (10)-(11) for one segment, as a ``while_loop`` (a scalar call in C)."""
+    require_x64()
     m1, m2 = _paper.tangents.kernel(BACKEND, x0, x1, x2, x3)
 
     def cond(state):
@@ -429,6 +454,7 @@ def paper_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=_paper.NEWTON_MAX_ITER)
 @_jit_outermost(("method", "log", "uniform", "decreasing"))
 def spline_inverse(tables, y, method="accurate", log=False, uniform=True, decreasing=False):
     """:meth:`pchip.Spline.inverse` in JAX (``backend="jax"``)."""
+    require_x64()
     tables = InverseTables(*(jnp.asarray(a) for a in tables))
     return curve_inverse(BACKEND, tables, jnp.asarray(y, dtype=jnp.float64), method=method, log=log,
                          uniform=uniform, decreasing=decreasing, hermite_solver=_hermite_solver)

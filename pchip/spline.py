@@ -131,8 +131,8 @@ class Spline:
 
         ``method`` is the per-segment solver's: "accurate" (the default; t
         correctly rounded on its segment) or "fast".  ``backend="jax"`` runs
-        the segment search and the solver in JAX (float64) and returns a JAX
-        array.  Raises ``ValueError`` for a curve that is not monotone,
+        the segment search and the solver in JAX (float64; JAX's 64-bit mode
+        must be on, see :mod:`pchip.jax`) and returns a JAX array.  Raises ``ValueError`` for a curve that is not monotone,
         ``TypeError`` for a y that is not real.
         """
         check_method(method)

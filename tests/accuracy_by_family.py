@@ -17,6 +17,10 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import oracle  # noqa: E402
 
+import jax  # noqa: E402
+
+jax.config.update("jax_enable_x64", True)      # pchip.jax computes in float64
+
 from pchip import inverse, paper  # noqa: E402
 from pchip import jax as pj  # noqa: E402
 from pchip.study.sampling import adversarial, sample, whole_range  # noqa: E402

@@ -139,3 +139,34 @@ def test_method_is_keyword_only_and_arguments_are_real():
             pj.inverse(0.0, 1.0, 2.0, 3.0, bad)
     with pytest.raises(ValueError, match="method"):
         pj.inverse(0.0, 1.0, 2.0, 3.0, 1.5, method="exact")
+
+
+_MANNERS = """
+import jax, jax.numpy as jnp
+import pchip, pchip.jax as pj
+from pchip import Spline
+assert jnp.ones(3).dtype == jnp.float32, "importing pchip.jax changed JAX's default dtype"
+for call in (lambda: pj.inverse(0.0, 1.0, 2.0, 3.0, 1.5),
+             lambda: pj.inverse_hermite(0.0, 1.0, 1.0, 1.0, 0.5),
+             lambda: Spline([0.0, 1.0, 3.0]).inverse(2.0, backend="jax")):
+    try:
+        call()
+    except RuntimeError as exc:
+        assert "jax_enable_x64" in str(exc) and "jax.enable_x64" in str(exc), exc
+    else:
+        raise AssertionError("no error in float32 mode")
+with jax.enable_x64(True):
+    t = pj.inverse(0.0, 1.0, 2.0, 3.0, 1.5)
+    assert t.dtype == jnp.float64 and float(t) == pchip.inverse(0.0, 1.0, 2.0, 3.0, 1.5)
+    g = jax.grad(lambda y: pj.inverse(0.0, 1.0, 2.0, 3.0, y))(1.5)
+    assert float(g) > 0
+assert jnp.ones(3).dtype == jnp.float32, "the scoped setting leaked"
+print("ok")
+"""
+
+
+def test_importing_pchip_jax_changes_no_jax_setting():
+    import subprocess
+    import sys
+    out = subprocess.run([sys.executable, "-c", _MANNERS], capture_output=True, text=True)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]

@@ -61,3 +61,13 @@ def test_the_lock_file_pins_every_dependency_within_its_range():
         assert name in pins, f"{name} is not in requirements.lock"
         assert req.specifier.contains(pins[name], prereleases=True), f"{name}=={pins[name]} is outside {req.specifier}"
     assert "-r requirements.lock" in (ROOT / "Makefile").read_text()
+
+
+def test_license_and_citation():
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert project["license"]["text"] == "MIT"
+    assert (ROOT / "LICENSE").read_text().startswith("MIT License")
+    cff = (ROOT / "CITATION.cff").read_text()
+    assert "cff-version: 1.2.0" in cff and f"version: {project['version']}" in cff
+    assert "Fridenfalk" in cff and "A Solution to Inverse Interpolation in Computer Graphics" in cff
+    assert "CITATION.cff" in (ROOT / "README.md").read_text()

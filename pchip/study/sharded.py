@@ -19,13 +19,14 @@ import functools
 
 import numpy as np
 
-from .. import jax as pj  # enables float64 first
+import jax
+import jax.numpy as jnp
+from jax.sharding import Mesh, PartitionSpec as P
+
+from .. import jax as pj
 from .. import paper
 from .experiments import THRESHOLDS
-
-import jax  # noqa: E402
-import jax.numpy as jnp  # noqa: E402
-from jax.sharding import Mesh, PartitionSpec as P  # noqa: E402
+from .timing import in_x64
 
 __all__ = ["counts"]
 
@@ -63,6 +64,7 @@ def _varying(x, axis):
     return jax.lax.pvary(x, axis)
 
 
+@in_x64
 def counts(distribution, samples, seed=0, batch=1 << 18, devices=None):
     """Root-selection and robustness counts over ``samples`` cases on all devices.
 

@@ -21,6 +21,7 @@ where repeated).
 """
 from __future__ import annotations
 
+import functools
 import os
 import shutil
 import subprocess
@@ -35,8 +36,19 @@ from .. import paper
 from .experiments import PAPER
 from .sampling import sample
 
-__all__ = ["PARAMETER_SETS", "LISTING", "parameters", "compiler", "build_listing", "run_listing",
+__all__ = ["in_x64", "PARAMETER_SETS", "LISTING", "parameters", "compiler", "build_listing", "run_listing",
            "compiled_listing", "median_seconds", "scalar_solvers", "scalar_loop", "batched", "timing"]
+
+def in_x64(function):
+    """Run ``function`` with JAX's 64-bit mode on for its duration only (a scoped
+    ``jax.enable_x64``): the study's JAX timings are float64, like the solver."""
+    @functools.wraps(function)
+    def run(*args, **kwargs):
+        import jax
+        with jax.enable_x64(True):
+            return function(*args, **kwargs)
+    return run
+
 
 PARAMETER_SETS = 1000
 
@@ -124,6 +136,7 @@ def scalar_solvers():
     }
 
 
+@in_x64
 def scalar_loop(solver, calls, seed=0, repeats=3):
     """ns per call of ``solver`` over ``calls`` compiled scalar calls (median of repeats)."""
     import jax
@@ -144,6 +157,7 @@ def scalar_loop(solver, calls, seed=0, repeats=3):
     return 1e9 * median_seconds(lambda: run(params, calls).block_until_ready(), repeats) / calls
 
 
+@in_x64
 def batched(solver, size, seed=0, repeats=5, backend="numpy"):
     """ns per inversion for one batch of ``size`` inputs (median of repeats)."""
     x, t0 = sample("unordered", size, np.random.default_rng(seed))
@@ -162,6 +176,7 @@ def batched(solver, size, seed=0, repeats=5, backend="numpy"):
     return 1e9 * median_seconds(call, repeats) / size
 
 
+@in_x64
 def timing(calls, jax_calls, batch=1_000_000, seed=0, progress=False):
     """The Section III timing table: compiled scalar loops and batched throughput.
 
