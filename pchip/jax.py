@@ -261,12 +261,17 @@ class JaxBackend:
         bits with integer operations only, and only copies are made here.
         """
         def on_host(encoded, *args):
-            return np.array(NUMPY.host_fix(np.asarray(encoded), fix, [np.asarray(a) for a in args]),
-                            dtype=np.float64)
+            t = np.array(NUMPY.host_fix(np.asarray(encoded), fix, [np.asarray(a) for a in args]),
+                         dtype=np.float64)
+            # Handed back as 32-bit words: under a scoped jax.enable_x64 the
+            # callback's thread runs with 64-bit mode off and would narrow a
+            # float64 result to float32.
+            return np.ascontiguousarray(t).view(np.uint32).reshape(t.shape + (2,))
 
         def settle(operands):
-            return jax.pure_callback(on_host, jax.ShapeDtypeStruct(encoded.shape, encoded.dtype),
-                                     *operands, vmap_method="broadcast_all")
+            words = jax.pure_callback(on_host, jax.ShapeDtypeStruct(encoded.shape + (2,), jnp.uint32),
+                                      *operands, vmap_method="broadcast_all")
+            return lax.bitcast_convert_type(words, jnp.float64)
 
         return lax.cond(jnp.any(encoded < 0), settle, lambda operands: operands[0],
                         (encoded,) + tuple(args))

@@ -1,6 +1,7 @@
 """Keyframe curves: PCHIP through many keys, uniform or not, and LPCHIP.
 
-``Spline(values, knots=None, tangents="monotone", log=False)``
+``Spline(values, knots=None, tangents="monotone", log=False, ends=None)``,
+``Spline.from_scipy(piecewise_polynomial)``
 
 * ``knots=None``: the keys stand at u = 0, 1, ..., n-1, the paper's constant
   step, and the tangents follow the paper's rules (Eqs. 1-4, with its 1e-20
@@ -11,9 +12,16 @@
 * ``knots=`` (strictly increasing): the non-uniform PCHIP of Fritsch and
   Butland (1984), as in MATLAB's ``pchip`` and SciPy's ``PchipInterpolator``:
   a weighted harmonic mean of the neighbouring slopes, zero where they differ
-  in sign.  Interior segments agree with SciPy; the end tangents are 0 as in
-  the uniform case (SciPy uses a one-sided three-point formula instead).
-  "harmonic" drops the sign test; "regular" is the mean of the two slopes.
+  in sign.  At the two ends (``ends="one-sided"``, the default with knots)
+  the one-sided three-point estimate of SciPy and MATLAB, made zero where its
+  sign differs from the end slope's and limited to 3 times that slope where
+  the first two slopes differ in sign (Moler, *Numerical Computing with
+  MATLAB*, 3.6); two keys give the straight line.  So the curve is SciPy's
+  ``PchipInterpolator`` to within a few ulps, ends included.
+  ``ends="flat"`` gives the paper's zero end tangents instead.  "harmonic"
+  drops the sign tests; "regular" is the mean of the two slopes, with the
+  unlimited three-point estimate (one-sided) or half the end slope (flat) at
+  the ends.
 * ``log=True``: the paper's LPCHIP, exp of the PCHIP of log(values), for
   exponential zooms (values must be positive).
 
@@ -47,7 +55,7 @@ __all__ = ["Spline"]
 class Spline:
     """A piecewise cubic Hermite curve through keys (see the module docstring)."""
 
-    def __init__(self, values, knots=None, tangents="monotone", log=False):
+    def __init__(self, values, knots=None, tangents="monotone", log=False, ends=None):
         values = np.array(real_array("values", values), dtype=float)   # a copy
         if values.ndim != 1:
             raise ValueError(f"values must be one-dimensional, got shape {values.shape}")
@@ -61,6 +69,11 @@ class Spline:
             raise TypeError(f"log must be True or False, got {log!r}")
         if log and np.any(values <= 0):
             raise ValueError("log=True (LPCHIP) needs strictly positive values")
+        if ends not in (None, "one-sided", "flat"):
+            raise ValueError(f"ends must be 'one-sided' or 'flat', got {ends!r}")
+        if knots is None and ends == "one-sided":
+            raise ValueError("ends='one-sided' needs knots: the uniform form keeps the paper's end rule")
+        ends = ends or ("flat" if knots is None else "one-sided")
         if knots is None:
             knots_arr = np.arange(values.size, dtype=float)
         else:
@@ -73,29 +86,85 @@ class Spline:
                 raise ValueError("knots must be strictly increasing")
             if not np.all(np.isfinite(np.diff(knots_arr))):
                 raise ValueError("knots must be closer than the double range allows (a step overflows)")
-        self.values = values
-        self.knots = knots_arr
-        self.uniform = knots is None
-        self.tangents = tangents
-        self.log = bool(log)
         keys = np.log(values) if log else values
-        self._keys = keys
         h = np.diff(knots_arr)
-        if self.uniform:
+        if knots is None:
             m = _uniform_tangents(keys, tangents)
-            self._m_left, self._m_right = m[:-1], m[1:]
+            m_left, m_right = m[:-1], m[1:]
         else:
-            m = _knot_tangents(keys, h, tangents)
-            self._m_left, self._m_right = h * m[:-1], h * m[1:]
-        self._h = h
+            m = _knot_tangents(keys, h, tangents, ends)
+            m_left, m_right = h * m[:-1], h * m[1:]
+        self._finish(values, knots_arr, knots is None, tangents, ends, bool(log), keys, m_left, m_right)
+
+    def _finish(self, values, knots, uniform, tangents, ends, log, keys, m_left, m_right):
+        """Store the curve and compute, once, what evaluation and the inverse need."""
+        self.values, self.knots, self.uniform = values, knots, uniform
+        self.tangents, self.ends, self.log = tangents, ends, log
+        self._keys, self._m_left, self._m_right, self._h = keys, m_left, m_right, np.diff(knots)
         for array in (self.values, self.knots, self._keys, self._m_left, self._m_right, self._h):
             array.flags.writeable = False
-        self._monotone = bool(self.tangents == "monotone" and (np.all(np.diff(keys) >= 0)
-                                                              or np.all(np.diff(keys) <= 0)))
+        d = np.diff(keys)
+        ordered = bool(np.all(d >= 0) or np.all(d <= 0))
+        if tangents == "given":
+            # Given tangents: monotone where each has the sign of its segment's
+            # step and at most 3 times it (the solver's Hermite guarantee).
+            with np.errstate(all="ignore"):
+                ratios = np.concatenate([m_left / d, m_right / d])[np.concatenate([d, d]) != 0]
+            flat_ok = np.all((m_left == 0) & (m_right == 0) | (d != 0))
+            self._monotone = bool(ordered and flat_ok and np.all((ratios >= 0) & (ratios <= 3)))
+        else:
+            self._monotone = bool(tangents == "monotone" and ordered)
         self._decreasing = bool(keys[-1] < keys[0])
         search = -keys if self._decreasing else keys
         search.flags.writeable = False
         self._tables = InverseTables(keys, search, self._m_left, self._m_right, self.knots, self._h)
+
+    @classmethod
+    def from_scipy(cls, curve):
+        """The same curve as a SciPy cubic piecewise polynomial, with :meth:`inverse`.
+
+        ``curve`` is a ``PchipInterpolator``, ``Akima1DInterpolator``,
+        ``CubicHermiteSpline`` or any continuous ``PPoly`` of degree at most 3
+        with one piece per knot interval and scalar values.  The keys are its
+        values at the knots and each segment's end tangents its derivatives
+        there, so the Hermite form evaluates the same cubics (to within a few
+        ulps of the data's scale).  Outside the knots the curve holds its end
+        values, whatever the SciPy object's ``extrapolate``.  The inverse needs
+        monotone keys and tangents with the sign of their segment and at most
+        3 times its slope (``is_monotone``).
+        """
+        try:
+            c, x = np.asarray(curve.c, dtype=float), np.asarray(curve.x, dtype=float)
+        except AttributeError:
+            raise TypeError(f"curve must be a SciPy PPoly (PchipInterpolator, Akima1DInterpolator, "
+                            f"CubicHermiteSpline, ...), got {type(curve).__name__}") from None
+        if c.ndim != 2:
+            raise ValueError(f"curve must have scalar values, got coefficients of shape {c.shape}")
+        if c.shape[0] > 4:
+            raise ValueError(f"curve must be cubic (degree <= 3), got degree {c.shape[0] - 1}")
+        if x.ndim != 1 or x.size != c.shape[1] + 1 or not np.all(np.diff(x) > 0):
+            raise ValueError("curve must have strictly increasing knots, one piece per interval")
+        if not (np.all(np.isfinite(c)) and np.all(np.isfinite(x))):
+            raise ValueError("curve must have finite coefficients and knots")
+        c = np.concatenate([np.zeros((4 - c.shape[0], c.shape[1])), c])
+        h = np.diff(x)
+        left = c[3]
+        right = ((c[0] * h + c[1]) * h + c[2]) * h + c[3]
+        # Continuity to rounding: within 64 ulps of the pieces' largest term.
+        terms = np.max(np.abs([c[0] * h ** 3, c[1] * h ** 2, c[2] * h, c[3]]), axis=0)
+        scale = np.maximum(terms[:-1], terms[1:])
+        if np.any(np.abs(right[:-1] - left[1:]) > 64 * np.spacing(np.maximum(scale, np.finfo(float).tiny))):
+            raise ValueError("curve must be continuous at its knots (a PPoly with jumps is not a Hermite curve)")
+        keys = np.concatenate([left, right[-1:]])
+        m_left = c[2] * h
+        m_right = ((3.0 * c[0] * h + 2.0 * c[1]) * h + c[2]) * h
+        # A zero end derivative comes back from the power form as rounding
+        # noise (say -3e-16 of the step): read it as the zero it is.
+        noise = 64 * np.spacing(np.maximum(terms, np.finfo(float).tiny))
+        m_right = np.where(np.abs(m_right) <= noise, 0.0, m_right)
+        self = cls.__new__(cls)
+        self._finish(keys.copy(), x.copy(), False, "given", "given", False, keys.copy(), m_left, m_right)
+        return self
 
     def __repr__(self):
         kind = "LPCHIP" if self.log else "PCHIP"
@@ -172,22 +241,43 @@ def _uniform_tangents(keys, rule):
     return TANGENT_RULES[rule](d_prev, d_next)
 
 
-def _knot_tangents(keys, h, rule):
-    """Non-uniform tangents (derivatives in u) at every key; 0 at the ends,
-    except for the regular rule, where the missing slope counts as 0."""
-    delta = np.diff(keys) / h
+def _one_sided(h0, h1, m0, m1, monotone):
+    """The end derivative from the end slope m0 and the next one m1 (SciPy's
+    PchipInterpolator._edge_case when ``monotone``)."""
+    d = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
+    if monotone:
+        if np.sign(d) != np.sign(m0):
+            d = 0.0
+        elif np.sign(m0) != np.sign(m1) and abs(d) > 3.0 * abs(m0):
+            d = 3.0 * m0
+    return d
+
+
+def _knot_tangents(keys, h, rule, ends):
+    """Non-uniform tangents (derivatives in u) at every key.  Ends: the
+    one-sided estimate, or (flat) 0, except for the regular rule, where the
+    missing slope counts as 0."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        delta = np.diff(keys) / h
     m = np.zeros(keys.size)
+    if ends == "one-sided" and keys.size == 2:
+        m[:] = delta[0]                     # two keys: the straight line, as SciPy
+        return m
     dp, dn = delta[:-1], delta[1:]
     hp, hn = h[:-1], h[1:]
     if rule == "regular":
         m[1:-1] = 0.5 * (dp + dn)
         m[0], m[-1] = 0.5 * delta[0], 0.5 * delta[-1]
-        return m
-    w1, w2 = 2.0 * hn + hp, hn + 2.0 * hp
-    with np.errstate(all="ignore"):
-        inner = (w1 + w2) / (w1 / dp + w2 / dn)
-    ok = (dp != 0) & (dn != 0) & np.isfinite(inner)
-    if rule == "monotone":
-        ok &= np.sign(dp) == np.sign(dn)
-    m[1:-1] = np.where(ok, inner, 0.0)
+    else:
+        w1, w2 = 2.0 * hn + hp, hn + 2.0 * hp
+        with np.errstate(all="ignore"):
+            inner = 1.0 / ((w1 / dp + w2 / dn) / (w1 + w2))     # SciPy's order of operations
+        ok = (dp != 0) & (dn != 0) & np.isfinite(inner)
+        if rule == "monotone":
+            ok &= np.sign(dp) == np.sign(dn)
+        m[1:-1] = np.where(ok, inner, 0.0)
+    if ends == "one-sided":
+        with np.errstate(all="ignore"):
+            m[0] = _one_sided(h[0], h[1], delta[0], delta[1], rule == "monotone")
+            m[-1] = _one_sided(h[-1], h[-2], delta[-1], delta[-2], rule == "monotone")
     return m

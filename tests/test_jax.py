@@ -158,6 +158,9 @@ for call in (lambda: pj.inverse(0.0, 1.0, 2.0, 3.0, 1.5),
 with jax.enable_x64(True):
     t = pj.inverse(0.0, 1.0, 2.0, 3.0, 1.5)
     assert t.dtype == jnp.float64 and float(t) == pchip.inverse(0.0, 1.0, 2.0, 3.0, 1.5)
+    # an exact tie: settled on the host, whose callback thread has 64-bit mode off
+    tie = (-3.0 * 2.0 ** 60, -(2.0 ** 60), 2.0 ** 60, 3.0 * 2.0 ** 60, 128.0)
+    assert float(pj.inverse(*tie)) == pchip.inverse(*tie) == 0.5
     g = jax.grad(lambda y: pj.inverse(0.0, 1.0, 2.0, 3.0, y))(1.5)
     assert float(g) > 0
 assert jnp.ones(3).dtype == jnp.float32, "the scoped setting leaked"

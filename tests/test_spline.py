@@ -200,3 +200,74 @@ def test_jax_backend_and_evaluation_check_their_arguments():
         Spline([1.0, 2.0], log="no")
     with pytest.raises(ValueError, match="tangents"):
         Spline([1.0, 2.0], tangents=["monotone"])
+
+
+def _random_curves(rng, count=150):
+    for _ in range(count):
+        n = int(rng.integers(2, 12))
+        u = np.cumsum(rng.uniform(0.01, 2.0, n)) * 10.0 ** rng.uniform(-3, 3)
+        v = rng.normal(size=n) * 10.0 ** rng.uniform(-5, 5)
+        if rng.random() < 0.3:
+            v = np.cumsum(np.abs(v))                       # monotone data too
+        yield u, v
+
+
+def test_knots_give_scipys_pchip_ends_included():
+    rng = np.random.default_rng(21)
+    for u, v in _random_curves(rng):
+        s, ref = Spline(v, knots=u), PchipInterpolator(u, v)
+        q = np.concatenate([np.linspace(u[0], u[-1], 400), u])
+        scale = np.max(np.abs(v))
+        assert np.max(np.abs(s(q) - ref(q))) <= 32 * np.spacing(scale), (u, v)
+        # The tangents at the knots, the ends included (SciPy's end rule), in u.
+        dref = ref.derivative()(u)
+        dours = np.concatenate([s.inverse_tables.m_left / s.inverse_tables.steps,
+                                s.inverse_tables.m_right[-1:] / s.inverse_tables.steps[-1:]])
+        assert np.allclose(dours, dref, rtol=1e-12, atol=1e-12 * np.max(np.abs(dref)))
+
+
+def test_flat_ends_are_the_papers():
+    u, v = [0.0, 1.0, 3.0, 4.0], [0.0, 1.0, 2.0, 5.0]
+    s = Spline(v, knots=u, ends="flat")
+    assert s.inverse_tables.m_left[0] == 0.0 and s.inverse_tables.m_right[-1] == 0.0
+    assert Spline(v, knots=u).inverse_tables.m_left[0] != 0.0
+    with pytest.raises(ValueError, match="ends"):
+        Spline(v, knots=u, ends="natural")
+    with pytest.raises(ValueError, match="needs knots"):
+        Spline(v, ends="one-sided")
+
+
+def test_from_scipy_is_the_same_curve_and_inverts_monotone_ones():
+    from scipy.interpolate import Akima1DInterpolator, CubicHermiteSpline
+    rng = np.random.default_rng(22)
+    for u, v in _random_curves(rng, 60):
+        if u.size < 3:
+            continue
+        slopes = rng.uniform(-1, 1, u.size) * np.max(np.abs(v))
+        for obj in (PchipInterpolator(u, v), Akima1DInterpolator(u, v), CubicHermiteSpline(u, v, slopes)):
+            s = Spline.from_scipy(obj)
+            q = np.linspace(u[0], u[-1], 300)
+            # The scale of the pieces' terms (given slopes can dwarf the values).
+            powers = np.diff(u)[None, :] ** np.arange(obj.c.shape[0] - 1, -1, -1)[:, None]
+            scale = np.max(np.abs(obj.c) * powers)
+            assert np.max(np.abs(s(q) - obj(q))) <= 16 * np.spacing(scale)
+            if s.is_monotone():
+                y = np.linspace(*sorted((v[0], v[-1])), 40)
+                uu = s.inverse(y)
+                # y back to within the rounding of u (an ulp of u moves y by P'(u) of them)
+                slack = 16 * np.spacing(scale) + 4 * np.abs(obj.derivative()(uu)) * np.spacing(uu)
+                assert np.all(np.abs(obj(uu) - y) <= slack)
+        assert Spline.from_scipy(PchipInterpolator(u, v)).is_monotone() == bool(
+            np.all(np.diff(v) >= 0) or np.all(np.diff(v) <= 0))
+
+
+def test_from_scipy_refusals():
+    from scipy.interpolate import PPoly
+    with pytest.raises(TypeError, match="PPoly"):
+        Spline.from_scipy([1, 2, 3])
+    with pytest.raises(ValueError, match="degree"):
+        Spline.from_scipy(PPoly(np.ones((5, 2)), [0.0, 1.0, 2.0]))
+    with pytest.raises(ValueError, match="continuous"):
+        Spline.from_scipy(PPoly(np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 5.0]]), [0.0, 1.0, 2.0]))
+    with pytest.raises(ValueError, match="scalar"):
+        Spline.from_scipy(PchipInterpolator([0.0, 1.0, 2.0], np.ones((3, 2))))
