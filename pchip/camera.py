@@ -119,7 +119,10 @@ def _decode(text, name):
         raise ValueError(f"{name} is not valid JSON: {exc.msg} (line {exc.lineno})") from None
     except (RecursionError, ValueError) as exc:      # nesting too deep, an integer too long
         raise ValueError(f"{name} cannot be read: {str(exc).split(';')[0]}") from None
-    return parse_keyframes(data)
+    try:
+        return parse_keyframes(data)
+    except ValueError as exc:
+        raise ValueError(f"{name}: {exc}") from None
 
 
 def load_keyframes(path):
@@ -157,16 +160,18 @@ class CameraPath:
             self.roll = Spline(keys.rolls)
             self.scale = Spline(keys.scales, log=True)
 
-    def frame_times(self, fps):
-        """T_k = t_first + k / fps for every k with T_k <= t_last."""
+    def frame_times(self, fps, max_frames=MAX_FRAMES):
+        """T_k = t_first + k / fps for every k with T_k <= t_last (ValueError
+        beyond ``max_frames`` frames, before anything is allocated)."""
         fps = float(fps)
         if not (math.isfinite(fps) and fps > 0):
             raise ValueError(f"fps must be a positive number, got {fps!r}")
         t0, t1 = float(self.keys.times[0]), float(self.keys.times[-1])
         with np.errstate(over="ignore"):
             span = (t1 - t0) * fps * (1 + 1e-12)
-        if not span < MAX_FRAMES:       # also an infinite span
-            raise ValueError(f"{fps!r} fps over {t1 - t0!r} s is more than {MAX_FRAMES} frames")
+        if not span < max_frames:       # also an infinite span
+            raise ValueError(f"{fps:g} fps over {t1 - t0:g} s is more than {max_frames} frames "
+                             "(the limit is --max-frames)")
         count = int(math.floor(span)) + 1
         k = np.arange(count)
         return k, np.minimum(t0 + k / fps, t1)
@@ -182,15 +187,15 @@ class CameraPath:
             "scale": self.scale(u),
         }
 
-    def frames(self, fps):
+    def frames(self, fps, max_frames=MAX_FRAMES):
         """(frame numbers, times, channels) for every frame at ``fps``."""
-        k, T = self.frame_times(fps)
+        k, T = self.frame_times(fps, max_frames)
         return k, T, self.sample(T)
 
 
-def frames_csv(path: CameraPath, fps):
+def frames_csv(path: CameraPath, fps, max_frames=MAX_FRAMES):
     """The CSV text of every frame (header of :data:`HEADER`)."""
-    k, T, ch = path.frames(fps)
+    k, T, ch = path.frames(fps, max_frames)
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(HEADER)

@@ -125,7 +125,7 @@ def _camera(args):
     if args.plot or args.animate:
         from .study import camera_figures, figures     # before writing anything: it needs the study extra
     path = camera.CameraPath(camera.load_keyframes(args.keys))
-    text = camera.frames_csv(path, args.fps)
+    text = camera.frames_csv(path, args.fps, args.max_frames)
     # Check every destination before writing any, so a bad one writes nothing.
     destinations = [args.output, args.plot, args.plot and args.plot.with_suffix(".pdf"), args.animate]
     for target in filter(None, destinations):
@@ -211,6 +211,8 @@ def build_parser(prog=None):
     p.add_argument("keys", metavar="KEYS.json", help='{"keyframes": [{"time": s, "position": [x, y, z], '
                                                      '"target": [x, y, z], "roll": deg, "scale": s}, ...]}')
     p.add_argument("--fps", type=positive_float, default=24.0, help="frames per second (default 24)")
+    p.add_argument("--max-frames", type=bounded_int(1, 10 ** 9), default=10_000_000, metavar="N",
+                   help="refuse to sample more than N frames (default 1e7, about 2 GB of CSV)")
     p.add_argument("-o", "--output", metavar="FRAMES.csv", type=output_file(),
                    help="write the frames here (default: stdout)")
     p.add_argument("--plot", metavar="PATH.png", type=output_file(".png"),

@@ -168,3 +168,18 @@ def test_examples_ship_as_package_data():
         assert keys.times.size >= 2
     with pytest.raises(ValueError, match="no example"):
         camera.example_keyframes("nope")
+
+
+def test_the_frame_limit_can_be_raised(tmp_path):
+    out = tmp_path / "f.csv"
+    r = run(str(EXAMPLE), "--fps", "1000", "--max-frames", "100", "-o", str(out))
+    assert r.returncode == 1 and "--max-frames" in r.stderr and not out.exists()
+    assert run(str(EXAMPLE), "--fps", "1000", "--max-frames", "10000", "-o", str(out)).returncode == 0
+    assert out.exists()
+
+
+def test_a_refused_key_names_the_file(tmp_path):
+    keys = write_keys(tmp_path, [key(time=0.0), key(time=0.0)])
+    r = run(str(keys))
+    assert r.returncode == 1 and str(keys) in r.stderr and "keyframe 1 (0.0)" in r.stderr
+    assert "np.float64" not in r.stderr
