@@ -155,8 +155,8 @@ class CameraPath:
         self.keys = keys
         with np.errstate(all="ignore"):           # keys near the double range: differences overflow
             self.time = Spline(keys.times)
-            self.position = [Spline(keys.positions[:, j]) for j in range(3)]
-            self.target = [Spline(keys.targets[:, j]) for j in range(3)]
+            self.position = Spline(keys.positions)          # three curves at once, shape (n, 3)
+            self.target = Spline(keys.targets)
             self.roll = Spline(keys.rolls)
             self.scale = Spline(keys.scales, log=True)
 
@@ -181,8 +181,8 @@ class CameraPath:
         u = self.time.inverse(np.asarray(T, dtype=float))
         return {
             "u": u,
-            "position": np.stack([s(u) for s in self.position], axis=-1),
-            "target": np.stack([s(u) for s in self.target], axis=-1),
+            "position": self.position(u),
+            "target": self.target(u),
             "roll": self.roll(u),
             "scale": self.scale(u),
         }

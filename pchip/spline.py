@@ -24,6 +24,9 @@
   the ends.
 * ``log=True``: the paper's LPCHIP, exp of the PCHIP of log(values), for
   exponential zooms (values must be positive).
+* ``values`` of shape (n, d): d curves at once over the same knots (the same
+  bits as d scalar curves); evaluation returns a trailing axis of length d.
+  Only scalar keys are inverted.
 
 Outside [u_first, u_last] the curve holds its end values.  ``inverse(y)``
 returns the u with s(u) = y (monotone keys and tangents only), by a segment
@@ -57,10 +60,10 @@ class Spline:
 
     def __init__(self, values, knots=None, tangents="monotone", log=False, ends=None):
         values = np.array(real_array("values", values), dtype=float)   # a copy
-        if values.ndim != 1:
-            raise ValueError(f"values must be one-dimensional, got shape {values.shape}")
-        if values.size < 2:
-            raise ValueError(f"need at least two keys, got {values.size}")
+        if values.ndim not in (1, 2):
+            raise ValueError(f"values must have shape (n,) or (n, d), got shape {values.shape}")
+        if values.shape[0] < 2:
+            raise ValueError(f"need at least two keys, got {values.shape[0]}")
         if not np.all(np.isfinite(values)):
             raise ValueError("values must be finite (found NaN or infinity)")
         if not isinstance(tangents, str) or tangents not in TANGENT_RULES:
@@ -75,10 +78,10 @@ class Spline:
             raise ValueError("ends='one-sided' needs knots: the uniform form keeps the paper's end rule")
         ends = ends or ("flat" if knots is None else "one-sided")
         if knots is None:
-            knots_arr = np.arange(values.size, dtype=float)
+            knots_arr = np.arange(values.shape[0], dtype=float)
         else:
             knots_arr = np.array(real_array("knots", knots), dtype=float)
-            if knots_arr.shape != values.shape:
+            if knots_arr.shape != values.shape[:1]:
                 raise ValueError(f"knots and values differ in length: {knots_arr.shape} vs {values.shape}")
             if not np.all(np.isfinite(knots_arr)):
                 raise ValueError("knots must be finite")
@@ -87,7 +90,7 @@ class Spline:
             if not np.all(np.isfinite(np.diff(knots_arr))):
                 raise ValueError("knots must be closer than the double range allows (a step overflows)")
         keys = np.log(values) if log else values
-        h = np.diff(knots_arr)
+        h = _columns(np.diff(knots_arr), keys)
         if knots is None:
             m = _uniform_tangents(keys, tangents)
             m_left, m_right = m[:-1], m[1:]
@@ -103,8 +106,8 @@ class Spline:
         self._keys, self._m_left, self._m_right, self._h = keys, m_left, m_right, np.diff(knots)
         for array in (self.values, self.knots, self._keys, self._m_left, self._m_right, self._h):
             array.flags.writeable = False
-        d = np.diff(keys)
-        ordered = bool(np.all(d >= 0) or np.all(d <= 0))
+        d = np.diff(keys, axis=0)
+        ordered = bool(keys.ndim == 1 and (np.all(d >= 0) or np.all(d <= 0)))
         if tangents == "given":
             # Given tangents: monotone where each has the sign of its segment's
             # step and at most 3 times it (the solver's Hermite guarantee).
@@ -114,6 +117,9 @@ class Spline:
             self._monotone = bool(ordered and flat_ok and np.all((ratios >= 0) & (ratios <= 3)))
         else:
             self._monotone = bool(tangents == "monotone" and ordered)
+        if keys.ndim > 1:                     # d curves at once: evaluation only
+            self._decreasing, self._tables = False, None
+            return
         self._decreasing = bool(keys[-1] < keys[0])
         search = -keys if self._decreasing else keys
         search.flags.writeable = False
@@ -168,7 +174,8 @@ class Spline:
 
     def __repr__(self):
         kind = "LPCHIP" if self.log else "PCHIP"
-        return f"Spline({kind}, {self.values.size} keys, tangents={self.tangents!r})"
+        shape = "" if self.values.ndim == 1 else f" of dimension {self.values.shape[1]}"
+        return f"Spline({kind}, {self.values.shape[0]} keys{shape}, tangents={self.tangents!r})"
 
     def _segment(self, u):
         k = np.clip(np.searchsorted(self.knots, u, side="right") - 1, 0, self.knots.size - 2)
@@ -179,16 +186,26 @@ class Spline:
         uc = np.clip(u, self.knots[0], self.knots[-1])
         k = self._segment(uc)
         t = (uc - self.knots[k]) / self._h[k] if not self.uniform else uc - self.knots[k]
+        nan = np.isnan(u)
+        if self.values.ndim > 1:              # d curves: a trailing axis of length d
+            t, nan = t[..., None], nan[..., None]
         out = hermite(self._keys[k], self._keys[k + 1], self._m_left[k], self._m_right[k], t)
         if self.log:
             # exp(log(v)) may miss v by an ulp: at a key, return the key itself.
             out = np.where(t == 0, self.values[k], np.where(t == 1, self.values[k + 1], np.exp(out)))
-        out = np.where(np.isnan(u), np.nan, out)
+        out = np.where(nan, np.nan, out)
         return out if out.ndim else float(out)
 
     def is_monotone(self):
-        """True when the keys never change direction and the tangents are monotone."""
+        """True when the keys never change direction and the tangents are monotone
+        (scalar keys only: d curves at once are never inverted)."""
         return self._monotone
+
+    def _check_invertible(self):
+        if self.values.ndim > 1:
+            raise ValueError(f"inverse needs scalar keys (values of shape (n,)), got shape {self.values.shape}")
+        if not self._monotone:
+            raise ValueError("inverse needs monotone keys and tangents='monotone'")
 
     @property
     def inverse_tables(self):
@@ -207,8 +224,7 @@ class Spline:
         check_method(method)
         if backend not in ("numpy", "jax"):
             raise ValueError(f"backend must be 'numpy' or 'jax', got {backend!r}")
-        if not self.is_monotone():
-            raise ValueError("inverse needs monotone keys and tangents='monotone'")
+        self._check_invertible()
         if backend == "jax":
             from . import jax as pj
             y = pj.real_jax_array("y", y)
@@ -226,18 +242,23 @@ class Spline:
         u = knots[k] + steps[k] t; t is what the per-segment solver returns (NumPy).
         """
         check_method(method)
-        if not self.is_monotone():
-            raise ValueError("inverse needs monotone keys and tangents='monotone'")
+        self._check_invertible()
         with np.errstate(all="ignore"):
             return locate(NUMPY, self._tables, real_array("y", y), method=method, log=self.log,
                           decreasing=self._decreasing)
 
 
+def _columns(h, keys):
+    """The steps h shaped to broadcast against keys of shape (n,) or (n, d)."""
+    return h.reshape(h.shape + (1,) * (keys.ndim - 1))
+
+
 def _uniform_tangents(keys, rule):
     """The paper's tangents at every key; the end keys are their own neighbours."""
-    d = np.diff(keys)
-    d_prev = np.concatenate([[0.0], d])
-    d_next = np.concatenate([d, [0.0]])
+    d = np.diff(keys, axis=0)
+    zero = np.zeros((1,) + keys.shape[1:])
+    d_prev = np.concatenate([zero, d])
+    d_next = np.concatenate([d, zero])
     return TANGENT_RULES[rule](d_prev, d_next)
 
 
@@ -246,10 +267,8 @@ def _one_sided(h0, h1, m0, m1, monotone):
     PchipInterpolator._edge_case when ``monotone``)."""
     d = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
     if monotone:
-        if np.sign(d) != np.sign(m0):
-            d = 0.0
-        elif np.sign(m0) != np.sign(m1) and abs(d) > 3.0 * abs(m0):
-            d = 3.0 * m0
+        steep = (np.sign(m0) != np.sign(m1)) & (np.abs(d) > 3.0 * np.abs(m0))
+        d = np.where(np.sign(d) != np.sign(m0), 0.0, np.where(steep, 3.0 * m0, d))
     return d
 
 
@@ -258,9 +277,9 @@ def _knot_tangents(keys, h, rule, ends):
     one-sided estimate, or (flat) 0, except for the regular rule, where the
     missing slope counts as 0."""
     with np.errstate(over="ignore", invalid="ignore"):
-        delta = np.diff(keys) / h
-    m = np.zeros(keys.size)
-    if ends == "one-sided" and keys.size == 2:
+        delta = np.diff(keys, axis=0) / h
+    m = np.zeros(keys.shape)
+    if ends == "one-sided" and keys.shape[0] == 2:
         m[:] = delta[0]                     # two keys: the straight line, as SciPy
         return m
     dp, dn = delta[:-1], delta[1:]

@@ -115,7 +115,8 @@ def test_nan_query_gives_nan():
     (dict(values=[1.0, 2.0, 3.0], knots=[0.0, 2.0, 1.0]), "strictly increasing"),
     (dict(values=[1.0, 2.0, 3.0], knots=[0.0, 1.0]), "length"),
     (dict(values=[1.0, 2.0], tangents="cubic"), "tangents"),
-    (dict(values=[[1.0, 2.0]]), "one-dimensional"),
+    (dict(values=[[1.0, 2.0]]), "at least two keys"),
+    (dict(values=[[[1.0]], [[2.0]]]), r"shape \(n,\) or \(n, d\)"),
 ])
 def test_bad_keys_are_refused(kwargs, message):
     with pytest.raises(ValueError, match=message):
@@ -271,3 +272,24 @@ def test_from_scipy_refusals():
         Spline.from_scipy(PPoly(np.array([[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 5.0]]), [0.0, 1.0, 2.0]))
     with pytest.raises(ValueError, match="scalar"):
         Spline.from_scipy(PchipInterpolator([0.0, 1.0, 2.0], np.ones((3, 2))))
+
+
+def test_vector_keys_are_d_curves_at_once():
+    rng = np.random.default_rng(23)
+    v = rng.normal(size=(9, 3))
+    u = np.cumsum(rng.uniform(0.1, 2.0, 9))
+    q = np.concatenate([np.linspace(u[0] - 1, u[-1] + 1, 200), [np.nan]])
+    for kwargs in (dict(), dict(knots=u), dict(knots=u, ends="flat"), dict(tangents="regular")):
+        s = Spline(v, **kwargs)
+        columns = np.stack([Spline(v[:, j], **kwargs)(q) for j in range(3)], axis=-1)
+        assert np.array_equal(s(q), columns, equal_nan=True)
+        assert s(q).shape == (q.size, 3) and s(float(u[2])).shape == (3,)
+    logs = Spline(np.exp(v), log=True)
+    assert np.array_equal(logs(q[:-1]), np.stack([Spline(np.exp(v[:, j]), log=True)(q[:-1]) for j in range(3)], axis=-1))
+    ref = PchipInterpolator(u, v)
+    inside = np.linspace(u[0], u[-1], 300)
+    assert np.max(np.abs(Spline(v, knots=u)(inside) - ref(inside))) <= 32 * np.spacing(np.max(np.abs(v)))
+    with pytest.raises(ValueError, match="scalar keys"):
+        Spline(v).inverse(0.5)
+    with pytest.raises(ValueError, match=r"shape \(n,\) or \(n, d\)"):
+        Spline(np.ones((3, 2, 2)))
