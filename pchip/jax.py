@@ -381,11 +381,44 @@ def _inverse_jit(x0, x1, x2, x3, y, method):
     return inverse_kernel(x0, x1, x2, x3, y, method)
 
 
-def inverse(x0, x1, x2, x3, y, *, method=DEFAULT_METHOD):
-    """Inverse PCHIP in JAX (float64): see :func:`pchip.inverse` and the module docstring.
+def inverse(x0, x1, x2, x3, y, *, method: str = DEFAULT_METHOD) -> jax.Array:
+    """Inverse PCHIP in JAX (float64): t in [0, 1] with PCHIP(x0, x1, x2, x3, t) = y.
 
-    ``method="accurate"`` (the default) returns the same doubles as NumPy;
-    its rare undecided inversions are settled on the host (``pure_callback``).
+    The same solver as :func:`pchip.inverse`, jit-compiled, usable inside a
+    user's ``jit``, ``vmap`` and ``grad`` (a ``custom_jvp`` gives the implicit
+    derivatives dt/dy = 1 / P'(t), dt/dx_i = -(dP/dx_i) / P'(t)).
+
+    Parameters
+    ----------
+    x0, x1, x2, x3, y : float, array_like or jax.Array
+        The keys and the value to invert (real; they broadcast).
+    method : {"accurate", "fast"}, keyword-only
+        ``"accurate"`` (the default) returns the same doubles as NumPy; its
+        rare undecided inversions are settled on the host (``pure_callback``).
+
+    Returns
+    -------
+    jax.Array
+        t, float64, of the broadcast shape.
+
+    Raises
+    ------
+    RuntimeError
+        JAX's 64-bit mode is off (the message says how to turn it on).
+    TypeError
+        An argument is not real.
+    ValueError
+        An unknown ``method``.
+
+    Examples
+    --------
+    >>> import jax
+    >>> import pchip.jax as pj
+    >>> with jax.enable_x64(True):
+    ...     t = pj.inverse(0.0, 1.0, 2.0, 3.0, 1.25)
+    ...     dt_dy = jax.grad(lambda y: pj.inverse(0.0, 1.0, 2.0, 3.0, y))(1.25)
+    >>> float(t), float(dt_dy)
+    (0.25, 1.0)
     """
     check_method(method)
     args = _float64_broadcast(("x0", "x1", "x2", "x3", "y"), (x0, x1, x2, x3, y))

@@ -55,6 +55,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import doubledouble as ddm
 from . import exact
@@ -488,19 +489,50 @@ def solve_hermite(be, x1, x2, m1, m2, y, method=DEFAULT_METHOD):
     return be.host_fix(_encode(be, t, decided, fixed, value), exact.hermite_roots, (x1, x2, m1, m2, y))
 
 
-def inverse(x0, x1, x2, x3, y, *, method=DEFAULT_METHOD):
+def inverse(x0: ArrayLike, x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, y: ArrayLike, *,
+            method: str = DEFAULT_METHOD) -> float | np.ndarray:
     """Inverse PCHIP: t in [0, 1] with PCHIP(x0, x1, x2, x3, t) = y.
 
-    ``method="accurate"`` (the default): the double nearest the exact root
-    of the given doubles (ties to even), proven on every call (see the
-    module docstring).  ``method="fast"``: within 8 ulps of the exact root,
-    in double precision only.  Python floats in, float out, at the cost of a
-    few microseconds; arrays broadcast, and give the same bits element for
-    element.  NaN, x1 == x2 (0.5) and y beyond the segment (clamped to 0 or
-    1) follow the module docstring's conventions.
+    The segment runs from key x1 (t = 0) to key x2 (t = 1); x0 and x3 are
+    the neighbouring keys that set its tangents (Eqs. 1-4, without the
+    paper's absolute thresholds).
 
-    Raises ``TypeError`` for an argument that is not real (None, a string,
-    a complex number), ``ValueError`` for an unknown ``method``.
+    Parameters
+    ----------
+    x0, x1, x2, x3 : float or array_like
+        The four keys (real numbers; arrays broadcast against each other).
+    y : float or array_like
+        The value to invert.
+    method : {"accurate", "fast"}, keyword-only
+        ``"accurate"`` (the default): the double nearest the exact root of the
+        given doubles (ties to even), proven on every call (see the module
+        docstring).  ``"fast"``: within 8 ulps of the exact root.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        t: a Python float when every argument is a scalar, else a float64
+        array of the broadcast shape, the same bits element for element.
+        NaN in any argument gives NaN, x1 == x2 gives 0.5, and y beyond the
+        segment is clamped (t = 0 or 1).
+
+    Raises
+    ------
+    TypeError
+        An argument is not real (None, a string, a complex number).
+    ValueError
+        ``method`` is not "accurate" or "fast".
+
+    Examples
+    --------
+    >>> import pchip
+    >>> pchip.inverse(0.0, 1.0, 2.0, 3.0, 1.5)          # a straight segment
+    0.5
+    >>> t = pchip.inverse(0.0, 0.0, 1.0, 3.0, 0.25)      # flat at x1
+    >>> round(t, 6)
+    0.425128
+    >>> pchip.inverse(0.0, 1.0, 2.0, 3.0, [0.5, 1.25, 9.0])
+    array([0.  , 0.25, 1.  ])
     """
     if type(x0) is float and type(x1) is float and type(x2) is float and type(x3) is float \
             and type(y) is float:

@@ -45,6 +45,7 @@ keys) are computed once, at construction.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .backend import NUMPY
 from .hermite import TANGENT_RULES, hermite
@@ -56,9 +57,45 @@ __all__ = ["Spline"]
 
 
 class Spline:
-    """A piecewise cubic Hermite curve through keys (see the module docstring)."""
+    """A piecewise cubic Hermite curve through keys (see the module docstring).
 
-    def __init__(self, values, knots=None, tangents="monotone", log=False, ends=None):
+    Parameters
+    ----------
+    values : array_like, shape (n,) or (n, d)
+        The keys (finite; n >= 2).  Shape (n, d) gives d curves at once.
+    knots : array_like, shape (n,), optional
+        Strictly increasing parameters of the keys.  Without them the keys
+        stand at u = 0, 1, ..., n-1 and follow the paper's rules.
+    tangents : {"monotone", "harmonic", "regular"}
+        The tangent rule (Figs. 1-3); "monotone" is PCHIP.
+    log : bool
+        LPCHIP: interpolate log(values) and exponentiate (values > 0).
+    ends : {"one-sided", "flat"}, optional
+        With knots: SciPy's and MATLAB's one-sided end rule (the default) or
+        the paper's zero end tangents.
+
+    Raises
+    ------
+    ValueError
+        Keys of the wrong shape, not finite, non-positive with ``log``;
+        knots not strictly increasing or of another length; an unknown rule.
+    TypeError
+        Values or knots that are not real; ``log`` not a bool.
+
+    Examples
+    --------
+    >>> from pchip import Spline
+    >>> s = Spline([0.0, 1.0, 4.0, 9.0])        # keys at u = 0, 1, 2, 3
+    >>> s(1.5)
+    2.21875
+    >>> s.inverse(2.21875)
+    1.5
+    >>> Spline([[0.0, 10.0], [1.0, 20.0]])(0.5)  # two curves at once
+    array([ 0.5, 15. ])
+    """
+
+    def __init__(self, values: ArrayLike, knots: ArrayLike | None = None, tangents: str = "monotone",
+                 log: bool = False, ends: str | None = None) -> None:
         values = np.array(real_array("values", values), dtype=float)   # a copy
         if values.ndim not in (1, 2):
             raise ValueError(f"values must have shape (n,) or (n, d), got shape {values.shape}")
@@ -138,6 +175,33 @@ class Spline:
         values, whatever the SciPy object's ``extrapolate``.  The inverse needs
         monotone keys and tangents with the sign of their segment and at most
         3 times its slope (``is_monotone``).
+
+        Parameters
+        ----------
+        curve : scipy.interpolate.PPoly
+            A cubic piecewise polynomial with scalar values.
+
+        Returns
+        -------
+        Spline
+            The same curve (``tangents == "given"``).
+
+        Raises
+        ------
+        TypeError
+            ``curve`` is not a piecewise polynomial.
+        ValueError
+            Vector values, degree above 3, knots out of order, non-finite
+            coefficients, or a jump at a knot.
+
+        Examples
+        --------
+        >>> from scipy.interpolate import PchipInterpolator
+        >>> from pchip import Spline
+        >>> curve = PchipInterpolator([0.0, 1.0, 3.0], [0.0, 2.0, 3.0])
+        >>> s = Spline.from_scipy(curve)
+        >>> bool(abs(s(2.0) - curve(2.0)) < 1e-15), s.inverse(2.0)
+        (True, 1.0)
         """
         try:
             c, x = np.asarray(curve.c, dtype=float), np.asarray(curve.x, dtype=float)
@@ -212,14 +276,44 @@ class Spline:
         """The :class:`InverseTables` of this curve (read-only arrays)."""
         return self._tables
 
-    def inverse(self, y, *, method=DEFAULT_METHOD, backend="numpy"):
+    def inverse(self, y: ArrayLike, *, method: str = DEFAULT_METHOD, backend: str = "numpy"):
         """The u with s(u) = y (see the module docstring for the clamping rule).
 
-        ``method`` is the per-segment solver's: "accurate" (the default; t
-        correctly rounded on its segment) or "fast".  ``backend="jax"`` runs
-        the segment search and the solver in JAX (float64; JAX's 64-bit mode
-        must be on, see :mod:`pchip.jax`) and returns a JAX array.  Raises ``ValueError`` for a curve that is not monotone,
-        ``TypeError`` for a y that is not real.
+        Parameters
+        ----------
+        y : float or array_like
+            Values of the curve to invert.
+        method : {"accurate", "fast"}, keyword-only
+            The per-segment solver: "accurate" (the default; t correctly
+            rounded on its segment, then u = u_k + h_k t) or "fast".
+        backend : {"numpy", "jax"}, keyword-only
+            "jax" runs the segment search and the solver in JAX (float64;
+            JAX's 64-bit mode must be on, see :mod:`pchip.jax`).
+
+        Returns
+        -------
+        float, numpy.ndarray or jax.Array
+            u, of y's shape (a float for a scalar y with NumPy).  y beyond
+            the curve's range gives the end knot; on a plateau the first u;
+            NaN gives NaN.
+
+        Raises
+        ------
+        ValueError
+            The curve is not monotone or has vector keys; an unknown method
+            or backend.
+        TypeError
+            y is not real.
+
+        Examples
+        --------
+        >>> from pchip import Spline
+        >>> s = Spline([0.0, 1.0, 4.0, 9.0], knots=[0.0, 0.5, 2.0, 2.5])
+        >>> u = s.inverse([0.0, 4.0, 100.0])
+        >>> u
+        array([0. , 2. , 2.5])
+        >>> s.inverse(s(1.2))
+        1.2
         """
         check_method(method)
         if backend not in ("numpy", "jax"):

@@ -79,7 +79,7 @@ def quick_runs(tmp_path_factory):
 def test_the_wheel_ships_its_data(quick_runs):
     names = zipfile.ZipFile(quick_runs[2]).namelist()
     for name in ("pchip/study/csrc/paper_listing.cpp", "pchip/study/pchip.mplstyle",
-                 "pchip/examples/flythrough.json", "pchip/examples/zoom_1e-16_to_1e26.json"):
+                 "pchip/examples/flythrough.json", "pchip/examples/zoom_1e-16_to_1e26.json", "pchip/py.typed"):
         assert name in names
 
 
