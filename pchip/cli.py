@@ -13,7 +13,9 @@ import argparse
 import json
 import math
 import os
+import signal
 import sys
+import threading
 from pathlib import Path
 
 from . import __version__
@@ -109,8 +111,11 @@ def _verify(args):
 
 def _readme(args):
     from .study import reproduce
-    for path in reproduce.render_readme(args.out):
+    written = reproduce.render_readme(args.out, required=True)
+    for path in written:
         print(path)
+    if not written:
+        print("README.md already agrees with the results", file=sys.stderr)
 
 
 def _shard(args):
@@ -232,7 +237,16 @@ _EXTRAS = {"matplotlib": "study", "tqdm": "study", "gmpy2": "study", "PIL": "stu
            "jax": "jax", "jaxlib": "jax"}
 
 
+def _on_interrupt(signum, frame):
+    from .study.publish import INTERRUPTED
+    INTERRUPTED.set()
+    raise KeyboardInterrupt
+
+
 def main(argv=None):
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGINT, _on_interrupt)
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
@@ -243,6 +257,9 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
 
 
 def _run(args):

@@ -184,3 +184,8 @@ def test_report_without_results_is_one_line(tmp_path):
     out = run("report", "--out", str(tmp_path))
     assert out.returncode == 1 and "not found" in out.stderr and "Traceback" not in out.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_readme_without_a_readme_is_one_line(tmp_path):
+    out = run("readme", "--out", str(tmp_path))
+    assert out.returncode == 1 and "README.md not found" in out.stderr and "Traceback" not in out.stderr

@@ -33,3 +33,26 @@ def test_an_unknown_scale_is_refused(tmp_path):
     with pytest.raises(ValueError, match="scale"):
         reproduce.run("huge", tmp_path)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_failed_publish_puts_everything_back(tmp_path, monkeypatch):
+    import os
+    stage, out = tmp_path / "stage", tmp_path / "out"
+    for rel in ("figures/a.png", "figures/b.pdf", "results/c.json", "results/d.md"):
+        for root, text in ((stage, "new"), (out, "old")):
+            (root / rel).parent.mkdir(parents=True, exist_ok=True)
+            (root / rel).write_text(f"{text} {rel}")
+    (stage / "results" / "new.json").write_text("new only")
+    real = os.replace
+
+    def fail_on_results(src, dst):
+        if "results" in str(dst) and "c.json" in str(dst):
+            raise PermissionError("read-only results")
+        return real(src, dst)
+
+    monkeypatch.setattr(os, "replace", fail_on_results)
+    with pytest.raises(PermissionError):
+        reproduce._publish(stage, out)
+    monkeypatch.setattr(os, "replace", real)
+    assert {str(p.relative_to(out)): p.read_text() for p in out.rglob("*") if p.is_file()} == {
+        rel: f"old {rel}" for rel in ("figures/a.png", "figures/b.pdf", "results/c.json", "results/d.md")}

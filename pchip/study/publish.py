@@ -15,9 +15,22 @@ import contextlib
 import json
 import os
 import tempfile
+import threading
 from pathlib import Path
 
-__all__ = ["replacing", "write_text", "write_bytes", "write_json", "check_writable"]
+__all__ = ["replacing", "write_text", "write_bytes", "write_json", "check_writable", "INTERRUPTED",
+           "raise_if_interrupted"]
+
+#: Set by the command line's SIGINT handler: an interrupt that Python had to
+#: drop (one that arrives inside a garbage-collection callback is printed and
+#: ignored) is still seen by :func:`raise_if_interrupted` before publishing.
+INTERRUPTED = threading.Event()
+
+
+def raise_if_interrupted():
+    """Raise KeyboardInterrupt when an interrupt was requested."""
+    if INTERRUPTED.is_set():
+        raise KeyboardInterrupt
 
 
 def _umask():

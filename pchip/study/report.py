@@ -12,14 +12,17 @@ import os
 
 from .experiments import PAPER, THRESHOLDS
 
-__all__ = ["POISSON_SIGMAS", "ROOT_TOLERANCE", "TIMING_TOLERANCE", "consistent", "roots_agree",
+__all__ = ["POISSON_SIGMAS", "ROOT_TOLERANCE", "T3_TOLERANCE", "TIMING_TOLERANCE", "ENRICHMENT", "consistent", "roots_agree",
            "timing_agrees", "hypothesis_verdict", "fig4_answer", "render", "render_machine",
            "readme_summary", "replace_block"]
 
 #: Counts agree when they differ by at most this many Poisson standard deviations.
 POISSON_SIGMAS = 3.0
-#: Root-selection percentages agree within this many percentage points.
+#: Root-selection percentages agree within the rounding of the paper's
+#: printed values: t1 and t2 are integers (4 / 96, 44 / 56), t3 has one
+#: decimal (~0.1, ~0.4).
 ROOT_TOLERANCE = 0.5
+T3_TOLERANCE = 0.05
 #: The timing ratio agrees within this much of the paper's.
 TIMING_TOLERANCE = 0.3
 
@@ -30,10 +33,11 @@ def consistent(ours, paper):
 
 
 def roots_agree(ours, paper):
-    """Root selection agrees: t1, t2 (the paper's normalisation) and t3 within 0.5 points."""
+    """Root selection agrees: t1, t2 (the paper's normalisation) within 0.5 points,
+    t3 within 0.05 (the rounding of the paper's printed values)."""
     return (abs(ours["t1_of_t1_t2"] - paper["t1"]) <= ROOT_TOLERANCE
             and abs(ours["t2_of_t1_t2"] - paper["t2"]) <= ROOT_TOLERANCE
-            and abs(ours["t3"] - paper["t3"]) <= ROOT_TOLERANCE)
+            and abs(ours["t3"] - paper["t3"]) <= T3_TOLERANCE)
 
 
 def timing_agrees(ratio, paper=PAPER["analytic_over_newton"]):
@@ -121,8 +125,9 @@ def _root_section(rs):
         f"({_paper_roots('unordered').split(' / ~')[0].replace(' / ', ' + ')}, "
         f"{_paper_roots('increasing').split(' / ~')[0].replace(' / ', ' + ')}) while t3 is "
         "'also selected', so we read its t1 and t2 as shares of the cases answered by t1 or t2, and t3 as "
-        "a share of all cases Poly3 solved. Both normalisations are shown. Verdict rule: t1, t2 (paper's "
-        f"normalisation) and t3 within {ROOT_TOLERANCE:g} percentage points.",
+        "a share of all cases Poly3 solved. Both normalisations are shown. Verdict rule: within the rounding "
+        f"of the paper's printed values, t1 and t2 (paper's normalisation) within {ROOT_TOLERANCE:g} and t3 "
+        f"within {T3_TOLERANCE:g} percentage points.",
         "",
         _table(_ROOT_HEADER, rows),
         "",
@@ -267,11 +272,33 @@ def _split_section(splits, rel):
                 f"{p['near_quadratic']:.2f} %, t* within 0.01 of an end {p['t_near_end']:.1f} %.)", ""]
     out += [f"![ulp distribution]({rel('study_ulp_histogram.png')})", "",
             f"![error against conditioning]({rel('study_error_vs_conditioning.png')})", "",
-            "The paper's solvers lose accuracy where an end tangent is flat (m = 0, which the monotonic "
-            "constraint produces whenever the neighbouring differences change sign) and t is near that end: "
-            "there the cubic has a near-double root, Cardano's formula cancels and Newton converges slowly. "
-            "The project's `accurate` method returns the correctly rounded root, proven on every call (see the README, 'Beyond the paper')."]
+            _where_they_fail(splits),
+            "The project's `accurate` method returns the correctly rounded root, proven on every call "
+            "(see the README, 'Beyond the paper')."]
     return "\n".join(out)
+
+
+#: A trait is over-represented in the worst 1 % when its share there is at
+#: least this many times its share in the whole sample.
+ENRICHMENT = 2.0
+
+_TRAITS = (("flat_end_tangent", "a flat end tangent"), ("near_quadratic", "a near-quadratic cubic"),
+           ("t_near_end", "t* within 0.01 of an end"))
+
+
+def _where_they_fail(splits):
+    """Which traits the paper's solvers' worst 1 % over-represents, by the rule above."""
+    parts = []
+    for d, s in splits.items():
+        pop = s["population"]
+        for m in ("analytic", "newton"):
+            worst = s["methods"][m]["worst_1pct"]
+            over = [f"{label} ({worst[key]:.0f} % of them, {pop[key]:.1f} % of all cases)"
+                    for key, label in _TRAITS
+                    if worst[key] >= ENRICHMENT * pop[key] and worst[key] > 0]
+            parts.append(f"{m} on {d} inputs: " + ("; ".join(over) if over else "no trait over-represented"))
+    return ("Where the paper's solvers fail: the traits their worst 1 % has at least "
+            f"{ENRICHMENT:g} times as often as the whole sample -- " + ". ".join(parts) + ".")
 
 
 def _timing_section(t):
@@ -363,7 +390,8 @@ def render(data, zoom, figures_dir, results_dir):
             "- Robustness, Newton: " + ("explained by " + ", ".join(explains_newton) if explains_newton
                                          else "not reproduced") + " (sections 2-3).",
             "- Robustness, analytic: " + ("explained by " + ", ".join(explains_analytic) if explains_analytic
-                                           else "not reproduced" + ("; not attainable in double precision"
+                                           else "not reproduced" + ("; not attainable in double precision "
+                                                                    "with inputs of this kind"
                                                                     if not attainable else "")) + " (sections 2-3).",
             "- Timing ratio: measured per machine ([machine.md](machine.md)).",
             "- Figures 1-6: reconstructed from the captions; each caption's claim is tested on the plotted data "

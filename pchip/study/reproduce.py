@@ -31,6 +31,7 @@ from pathlib import Path
 
 from .. import camera
 from . import camera_figures, compare, experiments, figures, paths, platform_record, report, timing
+from . import publish
 from .publish import write_json, write_text
 
 __all__ = ["SCALES", "SEED", "CAMERA_EXAMPLES", "section3", "machine_rows", "camera_figures_to", "run",
@@ -97,24 +98,45 @@ def camera_figures_to(figures_dir):
 
 
 def _publish(stage, out):
-    """Move every file of ``stage`` to the same place under ``out``; a figure
-    within the tolerance of the existing one keeps the existing one (PNG,
-    its PDF, or a GIF).  Returns the paths written."""
+    """Move every file of ``stage`` to the same place under ``out``, all or
+    nothing: each replaced file is kept (a hard link, else a copy) until the
+    last one is in place, and put back if any move fails or is interrupted.
+    A figure within the tolerance of the existing one keeps the existing one
+    (PNG, its PDF, or a GIF).  Returns the paths written."""
     files = sorted(p.relative_to(stage) for p in stage.rglob("*") if p.is_file())
     keep = set()
     for rel in files:
         old, new = out / rel, stage / rel
         if rel.suffix in (".png", ".gif") and old.exists() and old.read_bytes() != new.read_bytes() \
-                and compare.images_match(old, new):
+                and compare.images_match(old, new, rel.name):
             keep |= {rel, rel.with_suffix(".pdf")}
-    written = []
-    for rel in files:
-        if rel in keep:
-            continue
-        (out / rel).parent.mkdir(parents=True, exist_ok=True)
-        os.replace(stage / rel, out / rel)
-        written.append(out / rel)
-    return written
+    files = [rel for rel in files if rel not in keep]
+    backups = stage / ".replaced"
+    done = []                                          # (target, backup or None)
+    publish.raise_if_interrupted()
+    try:
+        for i, rel in enumerate(files):
+            target = out / rel
+            target.parent.mkdir(parents=True, exist_ok=True)
+            backup = None
+            if target.exists():
+                backup = backups / str(i)
+                backup.parent.mkdir(exist_ok=True)
+                try:
+                    os.link(target, backup)
+                except OSError:
+                    shutil.copy2(target, backup)
+            os.replace(stage / rel, target)
+            done.append((target, backup))
+            publish.raise_if_interrupted()
+    except BaseException:
+        for target, backup in reversed(done):
+            if backup is not None:
+                os.replace(backup, target)
+            else:
+                target.unlink(missing_ok=True)
+        raise
+    return [target for target, _ in done]
 
 
 def run(scale="full", out=None, progress=True):
@@ -166,7 +188,7 @@ def _render(source, target):
     try:
         text = report.render(data, data["fig4_base"], paths.figures(target), paths.results(target))
         machine_text = report.render_machine(machine, times, data)
-    except (KeyError, TypeError, IndexError) as exc:
+    except (KeyError, TypeError, IndexError, ValueError) as exc:
         raise ValueError(f"{results} does not hold the results of `python -m pchip reproduce` "
                          f"(missing or malformed: {exc}); rerun it") from None
     written = [write_text(paths.results(target) / "REPORT.md", text),
@@ -180,17 +202,25 @@ def render_report(out=None):
     return _render(out, out)
 
 
-def render_readme(out=None):
+def render_readme(out=None, required=False):
     """Rewrite the generated block of OUT/README.md from OUT/results (full scale only;
-    nothing when there is no README).  Returns the paths written."""
+    without a README nothing, or FileNotFoundError when ``required``).  Returns the paths written."""
     out = Path(paths.DEFAULT_OUT if out is None else out)
     readme = paths.readme(out)
+    if readme.is_dir():
+        raise IsADirectoryError(f"{readme} is a directory, not a README")
     if not readme.exists():
+        if required:
+            raise FileNotFoundError(f"{readme} not found: the results block is rendered into an existing README")
         return []
     data = _load(paths.results(out) / "section3.json")
-    if data.get("scale") != "full":
-        raise ValueError(f"{paths.results(out)} holds {data.get('scale')}-scale results: "
+    if not isinstance(data, dict) or data.get("scale") != "full":
+        scale = data.get("scale") if isinstance(data, dict) else None
+        raise ValueError(f"{paths.results(out)} holds {scale}-scale results: "
                          "README's block is rendered from a full run only")
-    text = readme.read_text()
+    try:
+        text = readme.read_text()
+    except UnicodeDecodeError:
+        raise ValueError(f"{readme} is not UTF-8 text") from None
     new = report.replace_block(text, "results", report.readme_summary(data), source=readme)
     return [write_text(readme, new)] if new != text else []

@@ -26,13 +26,19 @@ def _files(root):
 
 def _readme_row(committed):
     readme, results = paths.readme(committed), paths.results(committed) / "section3.json"
-    if not readme.exists() or not results.exists():
-        return ("README.md", "summary", "MISSING", "README.md or results/section3.json")
-    text = readme.read_text()
-    data = json.loads(results.read_text())
-    expected = report.replace_block(text, "results", report.readme_summary(data), source=readme)
+    missing = [str(p) for p in (readme, results) if not p.is_file()]
+    if missing:
+        return ("README.md", "summary", "MISSING", ", ".join(missing))
+    try:
+        text = readme.read_text()
+        report.replace_block(text, "results", "", source=readme)          # the markers first
+        data = json.loads(results.read_text())
+        expected = report.replace_block(text, "results", report.readme_summary(data), source=readme)
+    except (ValueError, UnicodeDecodeError, KeyError, TypeError) as exc:
+        return ("README.md", "summary", "DIFFERS", f"cannot render its block: {str(exc).splitlines()[0]}")
     return ("README.md", "summary", "same" if expected == text else "DIFFERS",
-            "" if expected == text else "its generated block is not the committed results': run `make readme`")
+            "" if expected == text else "its generated block is not the committed results' "
+                                        "(`make readme` renders it from a full run)")
 
 
 def check(committed=None, fresh=None, regenerate=True, progress=True):
