@@ -30,8 +30,8 @@ experiments, timing, figures, report and ``reproduce``.
 
 The command line: ``cli`` (``python -m pchip``).
 """
-from .solver import inverse
+from .solver import inverse, inverse_hermite
 from .spline import Spline
 
-__all__ = ["inverse", "Spline"]
+__all__ = ["inverse", "inverse_hermite", "Spline"]
 __version__ = "0.1.0"

@@ -62,7 +62,7 @@ from . import exact
 from .backend import NUMPY, SCALAR
 from .validation import real_float, real_arrays
 
-__all__ = ["inverse", "solve", "solve_hermite", "METHODS", "DEFAULT_METHOD"]
+__all__ = ["inverse", "inverse_hermite", "solve", "solve_hermite", "METHODS", "DEFAULT_METHOD"]
 
 METHODS = ("fast", "accurate")
 #: One default for every inverse of the package (pchip.inverse,
@@ -455,6 +455,67 @@ def solve(be, x0, x1, x2, x3, y, method=DEFAULT_METHOD):
     m1, m2 = _dd_pchip_tangents(be, n0, n1, n2, n3)
     t, decided = _certify(be, t, n1, n2, m1, m2, ny)
     return be.host_fix(_encode(be, t, decided, fixed, value), exact.pchip_roots, (x0, x1, x2, x3, y))
+
+
+def inverse_hermite(x1: ArrayLike, x2: ArrayLike, m1: ArrayLike, m2: ArrayLike, y: ArrayLike, *,
+                    method: str = DEFAULT_METHOD) -> float | np.ndarray:
+    """Inverse of a monotone cubic Hermite segment: t in [0, 1] with H(t) = y.
+
+    H(t) = h1 x1 + h2 x2 + h3 m1 + h4 m2 (Eq. 9), with the end values x1, x2
+    and the end tangents m1, m2 in units of the segment (dH/dt).
+
+    Parameters
+    ----------
+    x1, x2 : float or array_like
+        The end values (H(0) = x1, H(1) = x2).
+    m1, m2 : float or array_like
+        The end tangents: each with the sign of x2 - x1 (or 0) and at most 3
+        times it, which keeps every such segment monotone.
+    y : float or array_like
+        The value to invert.
+    method : {"accurate", "fast"}, keyword-only
+        ``"accurate"`` (the default): the double nearest the exact root of the
+        given doubles, proven on every call.  ``"fast"``: within 8 ulps.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        t (a float when every argument is a scalar).  NaN gives NaN, x1 == x2
+        gives 0.5, y beyond the segment is clamped (t = 0 or 1).
+
+    Raises
+    ------
+    ValueError
+        A tangent outside [0, 3] times x2 - x1 (the segment need not be
+        monotone, so its inverse need not be unique), or an unknown method.
+    TypeError
+        An argument is not real.
+
+    Examples
+    --------
+    >>> import pchip
+    >>> pchip.inverse_hermite(0.0, 1.0, 1.0, 1.0, 0.25)     # a straight segment
+    0.25
+    >>> pchip.inverse_hermite(0.0, 1.0, 0.0, 3.0, [0.0, 1.0])
+    array([0., 1.])
+    """
+    check_method(method)
+    arrays = real_arrays(("x1", "x2", "m1", "m2", "y"), (x1, x2, m1, m2, y))
+    scalar = all(np.ndim(a) == 0 for a in (x1, x2, m1, m2, y))
+    x1a, x2a, m1a, m2a, ya = (np.atleast_1d(a) for a in arrays)
+    with np.errstate(all="ignore"):
+        d = x2a - x1a
+        for name, m in (("m1", m1a), ("m2", m2a)):
+            ratio = np.where(d != 0, m / np.where(d != 0, d, 1.0), 0.0)
+            bad = ~np.isnan(m) & ~np.isnan(d) & ((ratio < 0) | (ratio > 3) | ((d == 0) & (m != 0))
+                                                  | ~np.isfinite(m))
+            if np.any(bad):
+                i = np.flatnonzero(bad.reshape(-1))[0]
+                raise ValueError(f"{name} must have the sign of x2 - x1 and at most 3 times it "
+                                 f"(a monotone segment); got {name} = {float(np.broadcast_to(m, d.shape).reshape(-1)[i])!r} "
+                                 f"for x2 - x1 = {float(d.reshape(-1)[i])!r}")
+        t = solve_hermite(NUMPY, x1a, x2a, m1a, m2a, ya, method=method)
+    return float(t.reshape(-1)[0]) if scalar else t.reshape(np.broadcast_shapes(*(np.shape(a) for a in arrays)))
 
 
 def solve_hermite(be, x1, x2, m1, m2, y, method=DEFAULT_METHOD):

@@ -8,7 +8,7 @@ import pchip
 import pchip.jax as pj
 from pchip import solver, spline
 
-PUBLIC = [pchip.inverse, pchip.Spline, pchip.Spline.inverse, pchip.Spline.from_scipy, pj.inverse]
+PUBLIC = [pchip.inverse, pchip.inverse_hermite, pchip.Spline, pchip.Spline.inverse, pchip.Spline.from_scipy, pj.inverse]
 
 
 @pytest.mark.parametrize("function", PUBLIC, ids=lambda f: f.__qualname__)
