@@ -29,7 +29,6 @@ from __future__ import annotations
 import argparse
 import gc
 import os
-import platform
 import subprocess
 import sys
 import time
@@ -38,17 +37,9 @@ from pathlib import Path
 import jax
 import numpy as np
 
+from pchip.study.platform_record import describe
+
 jax.config.update("jax_enable_x64", True)      # pchip.jax computes in float64
-
-
-def cpu_name():
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 ONE_CORE = """
@@ -190,7 +181,7 @@ def main(argv=None):
                  "pchip.inverse, one call on Python floats, accurate": per_call("accurate")},
                 len(scalar_args))
 
-    lines = [f"machine: {cpu_name()}, {os.cpu_count()} cores; numpy {np.__version__}, jax {jax.__version__}",
+    lines = [f"machine: {describe()['cpu']}, {os.cpu_count()} cores; numpy {np.__version__}, jax {jax.__version__}",
              f"{n} segments, {repeats} interleaved repeats (medians); compiled loop {calls_compiled} calls",
              ""]
     width = max(len(k) for k in rows) + 8

@@ -145,6 +145,10 @@ def _camera(args):
         camera_figures.animate(path, args.fps, args.animate)
 
 
+def _out_option(parser, what):
+    parser.add_argument("--out", metavar="DIR", type=Path, help=f"{what} (default: the current directory)")
+
+
 def build_parser(prog=None):
     prog = prog or _program_name()
     parser = argparse.ArgumentParser(prog=prog, description=DESCRIPTION, epilog=EPILOG.format(prog=prog),
@@ -158,22 +162,19 @@ def build_parser(prog=None):
     p.add_argument("--quick", action="store_true",
                    help="smaller samples (1e5-1e6 cases, 1e7 timed calls): about a minute; "
                         "written to build/quick unless --out is given")
-    p.add_argument("--out", metavar="DIR", type=Path,
-                   help="write DIR/results and DIR/figures (default: the current directory)")
+    _out_option(p, "write DIR/results and DIR/figures")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.set_defaults(func=_reproduce)
 
     p = sub.add_parser("report", help="rewrite REPORT.md and machine.md from the JSON results",
                        description="Render OUT/results/REPORT.md from an existing "
                                    "OUT/results/section3.json (no experiment is rerun).")
-    p.add_argument("--out", metavar="DIR", type=Path,
-                   help="use DIR/results and DIR/figures (default: the current directory)")
+    _out_option(p, "use DIR/results and DIR/figures")
     p.set_defaults(func=_report)
 
     p = sub.add_parser("figures", help="draw Figures 1-6 only (PNG and PDF)",
                        description="Draw fig1..fig6 as .png and .pdf into OUT/figures.")
-    p.add_argument("--out", metavar="DIR", type=Path,
-                   help="write DIR/figures (default: the current directory)")
+    _out_option(p, "write DIR/figures")
     p.set_defaults(func=_figures)
 
     p = sub.add_parser("verify", help="regenerate everything and compare with the committed results",
@@ -193,8 +194,7 @@ def build_parser(prog=None):
     p = sub.add_parser("readme", help="rewrite README.md's generated block from the results",
                        description="Render the results block of OUT/README.md from OUT/results/section3.json "
                                    "(a full-scale run).")
-    p.add_argument("--out", metavar="DIR", type=Path, help="use DIR/README.md and DIR/results "
-                                                         "(default: the current directory)")
+    _out_option(p, "use DIR/README.md and DIR/results")
     p.set_defaults(func=_readme)
 
     p = sub.add_parser("shard", help="the Section III counts on every local JAX device (the 1e9 scale-out)",

@@ -501,8 +501,7 @@ def inverse_hermite(x1: ArrayLike, x2: ArrayLike, m1: ArrayLike, m2: ArrayLike, 
     """
     check_method(method)
     arrays = real_arrays(("x1", "x2", "m1", "m2", "y"), (x1, x2, m1, m2, y))
-    scalar = all(np.ndim(a) == 0 for a in (x1, x2, m1, m2, y))
-    x1a, x2a, m1a, m2a, ya = (np.atleast_1d(a) for a in arrays)
+    x1a, x2a, m1a, m2a, _ = arrays
     with np.errstate(all="ignore"):
         d = x2a - x1a
         for name, m in (("m1", m1a), ("m2", m2a)):
@@ -510,12 +509,12 @@ def inverse_hermite(x1: ArrayLike, x2: ArrayLike, m1: ArrayLike, m2: ArrayLike, 
             bad = ~np.isnan(m) & ~np.isnan(d) & ((ratio < 0) | (ratio > 3) | ((d == 0) & (m != 0))
                                                   | ~np.isfinite(m))
             if np.any(bad):
-                i = np.flatnonzero(bad.reshape(-1))[0]
+                i = np.flatnonzero(bad)[0]
                 raise ValueError(f"{name} must have the sign of x2 - x1 and at most 3 times it "
-                                 f"(a monotone segment); got {name} = {float(np.broadcast_to(m, d.shape).reshape(-1)[i])!r} "
-                                 f"for x2 - x1 = {float(d.reshape(-1)[i])!r}")
-        t = solve_hermite(NUMPY, x1a, x2a, m1a, m2a, ya, method=method)
-    return float(t.reshape(-1)[0]) if scalar else t.reshape(np.broadcast_shapes(*(np.shape(a) for a in arrays)))
+                                 f"(a monotone segment); got {name} = {float(m.flat[i])!r} "
+                                 f"for x2 - x1 = {float(d.flat[i])!r}")
+        t = solve_hermite(NUMPY, *arrays, method=method)
+    return float(t) if t.ndim == 0 else t
 
 
 def solve_hermite(be, x1, x2, m1, m2, y, method=DEFAULT_METHOD):

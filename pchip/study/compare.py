@@ -41,10 +41,11 @@ def _frames(path):
 def image_rms(a, b):
     """The RMS pixel difference of two images (PNG, or GIF frame by frame, the worst frame);
     infinite when their sizes or frame counts differ."""
+    from matplotlib.testing.compare import calculate_rms
     fa, fb = _frames(a), _frames(b)
     if len(fa) != len(fb) or any(x.shape != y.shape for x, y in zip(fa, fb)):
         return float("inf")
-    return max(float(np.sqrt(np.mean((x - y).astype(np.float64) ** 2))) for x, y in zip(fa, fb))
+    return max(float(calculate_rms(x, y)) for x, y in zip(fa, fb))
 
 
 def _tolerance(name):
