@@ -4,7 +4,9 @@ Times the paper's analytic inverse (InvPCHIP_Poly3, Fig. 11) on one batch of
 random segments with NumPy's own pow, atan2, cos and sin and with
 :mod:`pchip.study.correctly_rounded`, and reports the share of elements the
 long double test could not decide (evaluated with MPFR) and how many results
-differ.  Medians of interleaved repeats, one run.
+differ.  Then, for each function, the share of random arguments (atan2 and
+cos on U(-3, 3), pow of U(0, 3) to the 1/3) where NumPy's own result is not
+the correctly rounded one.  Medians of interleaved repeats, one run.
 
     python benchmarks/correctly_rounded.py [N]
 """
@@ -43,6 +45,15 @@ def main(n=200_000, repeats=5):
     for name, (count, share) in cr.fallback_share().items():
         if count:
             print(f"  {name}: {100 * share:.2f} % of {count} elements evaluated with MPFR")
+    rng = np.random.default_rng(0)
+    a, b = rng.uniform(-3, 3, n), rng.uniform(-3, 3, n)
+    with np.errstate(all="ignore"):
+        pairs = {"arctan2": (np.arctan2(a, b), cr.arctan2(a, b)), "cos": (np.cos(a), cr.cos(a)),
+                 "sin": (np.sin(a), cr.sin(a)),
+                 "power": (np.power(np.abs(a), 1 / 3), cr.power(np.abs(a), 1 / 3))}
+    print(f"NumPy's own result is not the correctly rounded one, on {n} random arguments:")
+    for name, (numpy_value, correct) in pairs.items():
+        print(f"  {name:8s} {100 * np.mean(numpy_value != correct):6.2f} %")
 
 
 if __name__ == "__main__":
