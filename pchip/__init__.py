@@ -16,6 +16,8 @@ backend       the solver's primitives for NumPy arrays and Python floats
 exact         the solver's exact fallback: the correctly rounded root by integer arithmetic
 piecewise     the curve inverse kernel: segment search plus the segment's inverse
 spline        keyframe curves: uniform or non-uniform PCHIP, LPCHIP, their inverse
+bezier        CSS cubic-bezier() timing functions, their correctly rounded inverse
+bezier_kernel the certificate behind it, for NumPy and JAX arrays
 validation    argument checks (real numbers only)
 doubledouble  error-free transformations for the certified solver
 jax, fusible  the JAX backend (float64: needs JAX's 64-bit mode, changes no JAX setting)
@@ -30,8 +32,9 @@ experiments, timing, figures, report and ``reproduce``.
 
 The command line: ``cli`` (``python -m pchip``).
 """
+from .bezier import CubicBezier
 from .solver import inverse, inverse_hermite
 from .spline import Spline
 
-__all__ = ["inverse", "inverse_hermite", "Spline"]
+__all__ = ["inverse", "inverse_hermite", "Spline", "CubicBezier"]
 __version__ = "0.1.0"

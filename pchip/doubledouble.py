@@ -13,7 +13,7 @@ References: Dekker (1971); Knuth, TAOCP vol. 2, 4.2.2; Hida, Li & Bailey,
 from __future__ import annotations
 
 __all__ = ["two_sum", "quick_two_sum", "split", "two_prod", "dd_add", "dd_add_sloppy", "dd_mul_d",
-           "dd_scale"]
+           "dd_mul", "dd_scale"]
 
 _SPLITTER = 134217729.0  # 2^27 + 1
 
@@ -104,6 +104,15 @@ def dd_mul_d(a, b, b_split=None):
         bh, bl = b_split
     e = ((ah * bh - p) + ah * bl + al * bh) + al * bl
     e = e + a[1] * b
+    hi = p + e
+    return hi, e - (hi - p)
+
+
+def dd_mul(a, b):
+    """(hi, lo) * (hi, lo): relative error below 2^-103 for normal results
+    (a[1] * b[1] is dropped; Hida-Li-Bailey's sloppy product)."""
+    p, e = two_prod(a[0], b[0])
+    e = e + (a[0] * b[1] + a[1] * b[0])
     hi = p + e
     return hi, e - (hi - p)
 

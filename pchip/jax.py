@@ -69,6 +69,7 @@ import jax.numpy as jnp
 import numpy as np
 from jax import lax
 
+from . import bezier_kernel as _bezier  # noqa: E402
 from . import paper as _paper  # noqa: E402
 from .backend import NUMPY  # noqa: E402
 from .fusible import reciprocal as _fusible_reciprocal  # noqa: E402
@@ -79,7 +80,8 @@ from .validation import real_array  # noqa: E402
 
 __all__ = ["X64_HELP", "require_x64", "JaxBackend", "BACKEND", "COMPILER_OPTIONS", "pchip_value", "inverse_kernel", "inverse",
            "hermite_inverse_kernel", "inverse_hermite", "real_jax_array", "paper_poly3",
-           "paper_poly3_code", "paper_newton", "spline_inverse"]
+           "paper_poly3_code", "paper_newton", "spline_inverse", "bezier_parameter_kernel",
+           "bezier_parameter"]
 
 X64_HELP = ("pchip.jax computes in float64, but JAX's 64-bit mode is off: call "
             "jax.config.update('jax_enable_x64', True) at the start of your program, "
@@ -496,3 +498,92 @@ def spline_inverse(tables, y, method="accurate", log=False, uniform=True, decrea
     tables = InverseTables(*(jnp.asarray(a) for a in tables))
     return curve_inverse(BACKEND, tables, jnp.asarray(y, dtype=jnp.float64), method=method, log=log,
                          uniform=uniform, decreasing=decreasing, hermite_solver=_hermite_solver)
+
+
+def _settle_bezier_on_host(p1x, p2x, x, t, settled):
+    """Settle the certificate's undecided elements exactly, on the host (see host_fix)."""
+    def on_host(p1x, p2x, x, t, settled):
+        done = _bezier.settle_exactly(*(np.asarray(a) for a in (p1x, p2x, x, t, settled)))
+        return np.ascontiguousarray(done).view(np.uint32).reshape(done.shape + (2,))
+
+    def settle(operands):
+        words = jax.pure_callback(on_host, jax.ShapeDtypeStruct(t.shape + (2,), jnp.uint32),
+                                  *operands, vmap_method="broadcast_all")
+        return lax.bitcast_convert_type(words, jnp.float64)
+
+    todo = ~settled & ~jnp.isnan(x)
+    return lax.cond(jnp.any(todo), settle, lambda operands: operands[3], (p1x, p2x, x, t, settled))
+
+
+@jax.custom_jvp
+def bezier_parameter_kernel(p1x, p2x, x):
+    """The certified CSS timing-function inverse (:mod:`pchip.bezier`), traced in
+    JAX; differentiable: dt = (dx - dx/dp1x dp1x - dx/dp2x dp2x) / x'(t)."""
+    m1, m2 = _bezier.candidate_tangents(p1x, p2x)
+    zero = jnp.zeros_like(x)
+    start = hermite_inverse_kernel(zero, zero + 1.0, m1, m2, x, "accurate")
+    start = _bezier.newton_step(jnp, p1x, p2x, x, jnp.clip(start, 0.0, 1.0))
+    t, settled = _bezier.certify(jnp, p1x, p2x, x, start, opaque=lax.optimization_barrier)
+    # XLA reads a subnormal x as 0 (whose root 0 certify accepts): settle those on the host
+    settled = settled & ~((_bits(x) != 0) & (_bits(x) < _bits(jnp.float64(2.0 ** -960))))
+    return _settle_bezier_on_host(p1x, p2x, x, t, settled)
+
+
+@bezier_parameter_kernel.defjvp
+def _bezier_parameter_jvp(primals, tangents):
+    p1x, p2x, x = primals
+    t = bezier_parameter_kernel(p1x, p2x, x)
+    dp1x, dp2x, dx = tangents
+    _, dcurve = jax.jvp(lambda a, b: _bezier.bezier_x(a, b, t), (p1x, p2x), (dp1x, dp2x))
+    slope = jax.grad(lambda s: _bezier.bezier_x(p1x, p2x, s))
+    slope = jnp.vectorize(slope)(t)
+    safe = jnp.where(slope > 0, slope, 1.0)
+    return t, jnp.where(slope > 0, (dx - dcurve) / safe, 0.0)
+
+
+@_jit_outermost(())
+def _bezier_parameter_jit(p1x, p2x, x):
+    return bezier_parameter_kernel(p1x, p2x, x)
+
+
+def bezier_parameter(p1x, p2x, x) -> jax.Array:
+    """:meth:`pchip.CubicBezier.parameter` in JAX: the correctly rounded t with x(t) = x.
+
+    Parameters
+    ----------
+    p1x, p2x : float, array_like or jax.Array
+        The control points' x coordinates, in [0, 1].
+    x : float, array_like or jax.Array
+        Input progress, in [0, 1] (checked when concrete; inside a user's
+        jit, values outside give t clamped to [0, 1]).
+
+    Returns
+    -------
+    jax.Array
+        t, float64, the same doubles as NumPy's; differentiable (a
+        ``custom_jvp``, implicit function theorem).
+
+    Raises
+    ------
+    RuntimeError
+        JAX's 64-bit mode is off (the message says how to turn it on).
+    ValueError
+        A concrete p1x, p2x or x outside [0, 1].
+
+    Examples
+    --------
+    >>> import jax
+    >>> import pchip.jax as pj
+    >>> with jax.enable_x64(True):
+    ...     t = pj.bezier_parameter(0.0, 1.0, 0.5)
+    >>> float(t)
+    0.5
+    """
+    args = _float64_broadcast(("p1x", "p2x", "x"), (p1x, p2x, x))
+    for name, a in zip(("p1x", "p2x", "x"), args):
+        if not isinstance(a, jax.core.Tracer):
+            values = np.asarray(a)
+            bad = ~np.isnan(values) & ((values < 0) | (values > 1))
+            if np.any(bad):
+                raise ValueError(f"{name} must lie in [0, 1]; got {name} = {float(values[bad].flat[0])!r}")
+    return _bezier_parameter_jit(*args)

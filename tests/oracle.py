@@ -643,3 +643,31 @@ def ulp_distance_hermite(x1, x2, m1, m2, y, t, bits=1100, spacing="binade"):
     if c is not None:
         return _distance_convention(t, c)
     return _distance(_hermite_checked(x1, x2, m1, m2, y), t, bits, spacing)
+
+
+# --- CSS timing functions (cubic-bezier) --------------------------------------
+
+def _bezier_segment(p1x, p2x, x):
+    """x(t) - x = -x + 3 p1x t + (3 p2x - 6 p1x) t^2 + (3 p1x - 3 p2x + 1) t^3, exactly."""
+    for name, v in (("p1x", p1x), ("p2x", p2x), ("x", x)):
+        v = float(v)
+        if not (0.0 <= v <= 1.0):
+            raise ValueError(f"{name} must lie in [0, 1], got {v!r}")
+    (P1, P2, X), K = _scale([p1x, p2x, x])
+    return _Segment(1, -X, 3 * P1, 3 * P2 - 6 * P1, 3 * P1 - 3 * P2 + (1 << K))
+
+
+def expected_bezier(p1x, p2x, x):
+    """The double nearest the root t* of the exact CSS curve x(t) = x (ties to even)."""
+    if float(x) == 0.0:
+        return 0.0
+    if float(x) == 1.0:
+        return 1.0
+    return _round(_bezier_segment(p1x, p2x, x))
+
+
+def is_correctly_rounded_bezier(p1x, p2x, x, t):
+    """Whether t is the double nearest t* for the exact CSS curve (two exact signs)."""
+    if float(x) in (0.0, 1.0):
+        return _matches(t, float(x))
+    return _correctly_rounded(_bezier_segment(p1x, p2x, x), t)

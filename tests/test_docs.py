@@ -6,21 +6,22 @@ import pytest
 
 import pchip
 import pchip.jax as pj
-from pchip import solver, spline
+from pchip import bezier, solver, spline
 
-PUBLIC = [pchip.inverse, pchip.inverse_hermite, pchip.Spline, pchip.Spline.inverse, pchip.Spline.from_scipy, pj.inverse]
+PUBLIC = [pchip.inverse, pchip.inverse_hermite, pchip.Spline, pchip.Spline.inverse, pchip.Spline.from_scipy, pj.inverse,
+          pchip.CubicBezier, pchip.CubicBezier.parameter, pj.bezier_parameter]
 
 
 @pytest.mark.parametrize("function", PUBLIC, ids=lambda f: f.__qualname__)
 def test_numpydoc_sections(function):
     doc = inspect.getdoc(function)
-    wanted = ("Parameters", "Raises", "Examples") if function is pchip.Spline else (
+    wanted = ("Parameters", "Raises", "Examples") if function in (pchip.Spline, pchip.CubicBezier) else (
         "Parameters", "Returns", "Raises", "Examples")
     for section in wanted:
         assert f"{section}\n{'-' * len(section)}" in doc, f"{function.__qualname__} lacks {section}"
 
 
-@pytest.mark.parametrize("module", [solver, spline, pj], ids=lambda m: m.__name__)
+@pytest.mark.parametrize("module", [solver, spline, bezier, pj], ids=lambda m: m.__name__)
 def test_examples_run(module):
     failures, tried = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert tried > 0 and failures == 0

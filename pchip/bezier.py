@@ -1,0 +1,159 @@
+"""CSS ``cubic-bezier()`` timing functions with a correctly rounded inverse.
+
+A CSS timing function is the Bezier curve from (0, 0) to (1, 1) with control
+points (p1x, p1y) and (p2x, p2y), p1x and p2x in [0, 1]:
+
+    x(t) = 3 (1 - t)^2 t p1x + 3 (1 - t) t^2 p2x + t^3,
+
+and y(t) likewise.  A browser maps an input progress x to t with x(t) = x
+(the inverse problem of the paper, on a cubic with end tangents 3 p1x and
+3 (1 - p2x)) and outputs y(t).
+
+:meth:`CubicBezier.parameter` returns the double nearest the exact root of
+the curve with the given doubles: 3 p1x and 1 - p2x are never rounded.  How:
+
+1. a candidate t: the Hermite solver's root of the curve with the tangents
+   rounded to doubles, then one Newton step on the exact curve's residual
+   (double-double), so that it is within about an ulp of the answer;
+2. the candidate is the correctly rounded root exactly when x(t) - x changes
+   sign between the midpoints to its two neighbours (x(t) increases on
+   [0, 1]).  The sign at a midpoint m is read from a double-double evaluation
+   of 3 m u (p1x u + p2x m) + m^3 - x, u = 1 - m (every term is non-negative,
+   so the error is below 2^-96 of their sum, plus 2^-1000 for underflow), and
+   the candidate moves one ulp while a sign says the root is farther;
+3. where a sign is too close to call (a tie, a flat point of inflection, a
+   root below about 1e-300), it is decided with exact rational arithmetic
+   (``fractions.Fraction``), and the root found by bisection on the doubles.
+
+The certificate (:mod:`pchip.bezier_kernel`) is written once for any array
+namespace: NumPy here, ``jax.numpy`` in :func:`pchip.jax.bezier_parameter`.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .backend import NUMPY
+from .bezier_kernel import bezier_x, candidate_tangents, certify, newton_step, settle_exactly
+from .solver import solve_hermite
+from .validation import real_arrays
+
+__all__ = ["CubicBezier"]
+
+
+def _check_unit(name, values):
+    bad = ~np.isnan(values) & ((values < 0) | (values > 1))
+    if np.any(bad):
+        raise ValueError(f"{name} must lie in [0, 1]; got {name} = {float(values[bad].flat[0])!r}")
+
+
+class CubicBezier:
+    """A CSS ``cubic-bezier(p1x, p1y, p2x, p2y)`` timing function.
+
+    Parameters
+    ----------
+    p1x, p1y, p2x, p2y : float or array_like
+        The two inner control points; p1x and p2x in [0, 1] (then x(t)
+        increases on [0, 1] and the inverse is unique), p1y and p2y any
+        finite reals (overshoot is allowed, as in CSS).  Arrays broadcast
+        with each other and with the x given to the methods.
+
+    Raises
+    ------
+    ValueError
+        p1x or p2x outside [0, 1], or a control point not finite.
+    TypeError
+        A control point is not real.
+
+    Examples
+    --------
+    >>> from pchip import CubicBezier
+    >>> ease = CubicBezier(0.25, 0.1, 0.25, 1.0)
+    >>> ease.parameter(0.0), ease.parameter(1.0)
+    (0.0, 1.0)
+    >>> linear = CubicBezier(0.0, 0.0, 1.0, 1.0)
+    >>> float(linear(0.5))
+    0.5
+    """
+
+    def __init__(self, p1x: ArrayLike, p1y: ArrayLike, p2x: ArrayLike, p2y: ArrayLike):
+        names = ("p1x", "p1y", "p2x", "p2y")
+        arrays = real_arrays(names, (p1x, p1y, p2x, p2y))
+        for name, a in zip(names, arrays):
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"{name} must be finite; got {name} = {float(a[~np.isfinite(a)].flat[0])!r}")
+        _check_unit("p1x", arrays[0])
+        _check_unit("p2x", arrays[2])
+        self.p1x, self.p1y, self.p2x, self.p2y = arrays
+
+    def __repr__(self):
+        def show(a):
+            return repr(float(a)) if a.ndim == 0 else f"array{a.shape}"
+        return (f"CubicBezier({show(self.p1x)}, {show(self.p1y)}, {show(self.p2x)}, "
+                f"{show(self.p2y)})")
+
+    def _inputs(self, x):
+        p1x, p2x, xa = real_arrays(("p1x", "p2x", "x"), (self.p1x, self.p2x, x))
+        _check_unit("x", xa)
+        return p1x, p2x, xa
+
+    def parameter(self, x: ArrayLike, *, backend: str = "numpy") -> float | np.ndarray:
+        """The curve parameter t in [0, 1] with x(t) = x, correctly rounded.
+
+        Parameters
+        ----------
+        x : float or array_like
+            Input progress, in [0, 1] (NaN gives NaN).
+        backend : {"numpy", "jax"}, keyword-only
+            ``"jax"`` runs :func:`pchip.jax.bezier_parameter` (the same
+            doubles; needs JAX's 64-bit mode) and returns its array.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            The double nearest the exact root of the exact curve (a float
+            when every input is a scalar).
+
+        Raises
+        ------
+        ValueError
+            x outside [0, 1], or an unknown backend.
+
+        Examples
+        --------
+        >>> from pchip import CubicBezier
+        >>> CubicBezier(1/3, 0.0, 2/3, 1.0).parameter(0.25)  # 3 * (1/3) is not 1 in doubles
+        0.25
+        >>> CubicBezier(0.0, 0.0, 1.0, 1.0).parameter([0.0, 0.5])
+        array([0. , 0.5])
+        """
+        if backend == "jax":
+            from . import jax as pj
+            return pj.bezier_parameter(self.p1x, self.p2x, x)
+        if backend != "numpy":
+            raise ValueError(f"backend must be 'numpy' or 'jax', got {backend!r}")
+        p1x, p2x, xa = self._inputs(x)
+        with np.errstate(all="ignore"):
+            m1, m2 = candidate_tangents(p1x, p2x)
+            start = solve_hermite(NUMPY, np.zeros_like(xa), np.ones_like(xa), m1, m2, xa, method="accurate")
+            start = newton_step(np, p1x, p2x, xa, np.clip(start, 0.0, 1.0))
+            t, settled = certify(np, p1x, p2x, xa, start)
+        t = settle_exactly(p1x, p2x, xa, t, settled)
+        return float(t) if t.ndim == 0 else t
+
+    def __call__(self, x: ArrayLike) -> float | np.ndarray:
+        """y(t) at the parameter t of input progress ``x``: the eased output.
+
+        Parameters
+        ----------
+        x : float or array_like
+            Input progress, in [0, 1].
+
+        Returns
+        -------
+        float or numpy.ndarray
+            y(t), evaluated in double from the correctly rounded t.
+        """
+        t = np.asarray(self.parameter(x))
+        y = bezier_x(self.p1y, self.p2y, t)
+        return float(y) if y.ndim == 0 else y
