@@ -325,3 +325,45 @@ def error_vs_conditioning(splits, distribution="unordered"):
             ax.set_xlabel("ulp condition number")
         axes[0].set_ylabel("error in ulps (0 drawn at 0.1)")
     return fig
+
+
+SOLVER_SET_COLOURS = {"random": "#1f5fa8", "increasing": "#27ae60", "adversarial": "#c0392b"}
+SOLVER_ERROR_RANGE = (1e-2, 1e18)
+
+
+def solvers_in_use(rows):
+    """The solvers-in-use study (:mod:`pchip.study.solvers`): per solver, the median,
+    99th percentile and maximum error in ulps of t*, one colour per input set,
+    with each set's failure share.  ``rows``: {set: {solver: row}}."""
+    sets = list(rows)
+    names = list(rows[sets[0]])
+    lo, hi = SOLVER_ERROR_RANGE
+    with plt.style.context(STYLE):
+        fig, ax = plt.subplots(figsize=(7.0, 0.32 * len(names) + 1.3), layout="constrained")
+        for k, name in enumerate(names):
+            for j, s in enumerate(sets):
+                r = rows[s][name]
+                y = k + (j - 1) * 0.25
+                colour = SOLVER_SET_COLOURS.get(s, "black")
+                values = [r["median_ulps"], r["q99_ulps"], r["max_ulps"]]
+                if values[0] is None:
+                    continue
+                v = np.clip(np.array(values, dtype=float), lo, hi)
+                ax.plot([v[0], v[2]], [y, y], "-", color=colour, linewidth=0.8)
+                ax.plot(v[0], y, "o", color=colour, markersize=3.5, label=f"{s}: median" if k == 0 else None)
+                ax.plot(v[1], y, "|", color=colour, markersize=7, label=f"{s}: 99th pct" if k == 0 else None)
+                ax.plot(v[2], y, ">" if values[2] > hi else "x", color=colour, markersize=4,
+                        label=f"{s}: max" if k == 0 else None)
+                if r["failures_pct"] > 0:
+                    ax.annotate(f"{r['failures_pct']:.1f} % fail", (hi, y), xytext=(3, 0), fontsize=5.5,
+                                textcoords="offset points", va="center", color=colour, annotation_clip=False)
+        ax.axvline(0.5, color="black", linewidth=0.6)
+        ax.axvline(1.0, color="black", linewidth=0.6, linestyle=":")
+        ax.set_xscale("log")
+        ax.set_xlim(lo, hi)
+        ax.set_yticks(range(len(names)), names, fontsize=6.5)
+        ax.set_ylim(len(names) - 0.5, -0.5)
+        ax.set_xlabel(r"error $|t - t^*|$ in ulps of $t^*$ (lines: 0.5 and 1 ulp; clipped to the axis, "
+                      r"$\triangleright$ beyond it)")
+        fig.legend(loc="outside lower center", fontsize=5.5, ncol=3)
+    return fig

@@ -7,7 +7,8 @@ Writes into ``OUT/results/`` and ``OUT/figures/`` (see :mod:`pchip.study.paths`)
   every analytic count with a correctly rounded libm;
 * ``machine.json`` -- the rows that measure this machine (its own libm and
   SIMD, x87 long double, float32) and the platform record;
-* ``timing.json`` -- the timings and the platform record;
+* ``timing.json`` -- the timings, the platform record, and the solvers-in-use
+  rows that call LAPACK (``numpy.roots``, SciPy);
 * ``REPORT.md`` (portable) and ``machine.md`` (this machine's rows, and how
   they differ from the portable ones);
 * ``fig1..fig6.png/.pdf``, the study's and the camera's figures.
@@ -30,7 +31,7 @@ import tempfile
 from pathlib import Path
 
 from .. import camera
-from . import camera_figures, compare, experiments, figures, paths, platform_record, report, timing
+from . import camera_figures, compare, experiments, figures, paths, platform_record, report, solvers, timing
 from . import publish
 from .publish import write_json, write_text
 
@@ -40,9 +41,11 @@ __all__ = ["SCALES", "SEED", "CAMERA_EXAMPLES", "section3", "machine_rows", "cam
 #: Sample sizes: the paper's scale, and a quick run (< 90 s on 2 cores).
 SCALES = {
     "full": dict(roots=10_000_000, robustness=1_000_000, hypotheses=1_000_000, split=10_000,
-                 calls=1_000_000_000, jax_calls=2_000_000, batch=2_000_000),
+                 calls=1_000_000_000, jax_calls=2_000_000, batch=2_000_000,
+                 solvers=8_000, solver_timing=2_000),
     "quick": dict(roots=1_000_000, robustness=200_000, hypotheses=100_000, split=1_000,
-                  calls=10_000_000, jax_calls=20_000, batch=200_000),
+                  calls=10_000_000, jax_calls=20_000, batch=200_000,
+                  solvers=500, solver_timing=200),
 }
 SEED = 20140513
 
@@ -157,8 +160,13 @@ def run(scale="full", out=None, progress=True):
         figures.save(figures.error_vs_conditioning(splits), figures_dir / "study_error_vs_conditioning")
         machine = machine_rows(scale, progress=progress)
         n = SCALES[scale]
+        in_use = solvers.study(n["solvers"], SEED, progress=progress)
+        data["solvers_in_use"] = {k: v for k, v in in_use.items() if k != "platform"}
+        figures.save(figures.solvers_in_use(in_use["portable"]), figures_dir / "study_solvers")
         times = timing.timing(n["calls"], n["jax_calls"], batch=n["batch"], seed=SEED, progress=progress)
-        times = {"scale": scale, "platform": machine["platform"], **times}
+        times = {"scale": scale, "platform": machine["platform"], **times,
+                 "solvers_in_use": {"cases_per_set": in_use["cases_per_set"], "rows": in_use["platform"],
+                                    "timing": solvers.timings(n["solver_timing"], SEED)}}
         write_json(results_dir / "section3.json", data)
         write_json(results_dir / "machine.json", machine)
         write_json(results_dir / "timing.json", times)
