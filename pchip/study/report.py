@@ -10,11 +10,12 @@ from __future__ import annotations
 import math
 import os
 
+from . import timing
 from .experiments import PAPER, THRESHOLDS
 
 __all__ = ["POISSON_SIGMAS", "ROOT_TOLERANCE", "T3_TOLERANCE", "TIMING_TOLERANCE", "ENRICHMENT", "consistent", "roots_agree",
            "timing_agrees", "hypothesis_verdict", "fig4_answer", "render", "render_machine",
-           "readme_summary", "replace_block"]
+           "readme_summary", "replace_block", "solver_table"]
 
 #: Counts agree when they differ by at most this many Poisson standard deviations.
 POISSON_SIGMAS = 3.0
@@ -24,7 +25,7 @@ POISSON_SIGMAS = 3.0
 ROOT_TOLERANCE = 0.5
 T3_TOLERANCE = 0.05
 #: The timing ratio agrees within this much of the paper's.
-TIMING_TOLERANCE = 0.3
+TIMING_TOLERANCE = timing.TIMING_TOLERANCE
 
 
 def consistent(ours, paper):
@@ -41,8 +42,8 @@ def roots_agree(ours, paper):
 
 
 def timing_agrees(ratio, paper=PAPER["analytic_over_newton"]):
-    """The analytic / Newton time ratio agrees within 0.3 of the paper's."""
-    return abs(ratio - paper) <= TIMING_TOLERANCE
+    """The analytic / Newton time ratio agrees within 0.3 of the paper's (:func:`pchip.study.timing.ratio_agrees`)."""
+    return timing.ratio_agrees(ratio, paper)
 
 
 def hypothesis_verdict(h, paper=PAPER["robustness"]):
@@ -317,6 +318,54 @@ def _timing_section(t):
     verdict = ("reproduces" if timing_agrees(ratio) else
                f"does not reproduce: the compiled analytic method is {ratio:.2f}x the time of Newton here, "
                f"not {paper:g}x")
+    rule = f"{paper:g} ± {TIMING_TOLERANCE:g}"
+
+    def names(items):
+        items = [f"`{c['name']}`" for c in items]
+        return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+    configurations = t.get("configurations")
+    if configurations is None:
+        config_text = ("The listing was not timed under other compiler configurations in this run "
+                       "(its `timing.json` has no `configurations`).")
+    else:
+        c_rows = []
+        for c in configurations:
+            if "missing" in c:
+                c_rows.append([c["name"], f"`{c['flags']}`", c["missing"], "--", "--", "--", "--", "--"])
+                continue
+            d = c["eval_max_abs_diff"]
+            c_rows.append([c["name"], f"`{c['flags']}`", c["floating_point"]["unit"],
+                           _fmt(c["newton_ns_per_call"], 1), _fmt(c["analytic_ns_per_call"], 1),
+                           _fmt(c["analytic_over_newton"], 2),
+                           "yes" if timing_agrees(c["analytic_over_newton"]) else "no",
+                           f"{d['newton']:.1e} / {d['analytic']:.1e}"])
+        built = [c for c in configurations if "missing" not in c]
+        hits = [c for c in built if timing_agrees(c["analytic_over_newton"])]
+        missing = [c for c in configurations if "missing" in c]
+        if not built:
+            c_verdict = f"no configuration could be built here, so none is known to give {rule}"
+        elif hits:
+            c_verdict = (f"{names(hits)} {'gives' if len(hits) == 1 else 'give'} the paper's {rule}; "
+                         + (f"{names([c for c in built if c not in hits])} "
+                            f"{'does' if len(built) - len(hits) == 1 else 'do'} not"
+                            if len(hits) < len(built) else "every configuration built does"))
+        else:
+            c_verdict = f"none of the {len(built)} configurations built gives {rule}"
+        c_verdict += (f" ({names(missing)} could not be built here: see the table)" if missing else "")
+        calls = t.get("configuration_calls", t["calls"])
+        config_text = "\n".join([
+            f"The same listing built under other compiler configurations ({calls} calls per method each, every "
+            "build also `-std=c++11`; arithmetic: the unit the listing's own double arithmetic compiles to, "
+            "from its assembly; the last column is the largest absolute difference of its answers from the `-O2` "
+            "build's on the timed parameter sets, Newton / analytic). The `-O2` row is a second run of the "
+            "headline build, so its difference from the headline is the run-to-run noise.",
+            "",
+            _table(["configuration", "flags", "arithmetic", "Newton (ns/call)", "analytic (ns/call)",
+                    "analytic / Newton", f"within {rule}?", "answers vs -O2 (Newton / analytic)"], c_rows),
+            "",
+            f"Verdict on the configurations (same rule): {c_verdict}.",
+        ])
     return "\n".join([
         "## Timing",
         "",
@@ -328,14 +377,115 @@ def _timing_section(t):
         f"Verdict (rule: ratio within {TIMING_TOLERANCE:g} of {paper:g}): {verdict}. "
         + ("Both methods run well under a microsecond, as the paper says. "
            if max(t["newton_ns_per_call"], t["analytic_ns_per_call"]) < 1000 else "")
-        + "Why the paper measured its ratio is not tested here; plausible causes are the relative "
+        + ("Why the paper measured its ratio is not tested here beyond the compiler configurations below; "
+           if configurations is not None else "Why the paper measured its ratio is not tested here; ")
+        + "plausible causes are the relative "
         "cost of the C library's pow, atan2, cos and sin against Newton's divisions on the paper's 2014 "
         "compiler, library and CPU, and its unpublished Newton loop. The JAX scalar loop is dominated by "
         "XLA's per-operation overhead on CPU and is shown for completeness only.",
         "",
+        config_text,
+        "",
         f"Vectorised throughput (ns per inversion, batch of {t['batch_size']}):",
         "",
         _table(["method", "NumPy batch", "JAX jit+vmap batch", "JAX scalar loop"], b_rows),
+    ])
+
+
+_SOLVER_HEADER = ["solver", "median (ulps)", "99th pct (ulps)", "max (ulps)", "correctly rounded",
+                  "within 1 ulp", "failures: no root or NaN / outside [0, 1]"]
+
+
+def _solver_rows(rows):
+    return [[name, _fmt(r["median_ulps"], 2), _fmt(r["q99_ulps"], 2), _fmt(r["max_ulps"], 2),
+             f"{r['correctly_rounded_pct']:.2f} %", f"{r['within_1_ulp_pct']:.2f} %",
+             f"{r['no_root_or_nan']} / {r['outside_unit_interval']} ({r['failures_pct']:.2f} %)"]
+            for name, r in rows.items()]
+
+
+def solver_table(rows):
+    """One set's solvers-in-use rows ({solver: row}) as a Markdown table."""
+    return _table(_SOLVER_HEADER, _solver_rows(rows))
+
+
+def _solver_findings(rows):
+    """Sentences read off the rows (no number in them is typed in)."""
+    sets = list(rows)
+    names = [n for n in rows[sets[0]] if not n.startswith("floor")]
+    floor = next(n for n in rows[sets[0]] if n.startswith("floor"))
+    total = sum(rows[s][names[0]]["cases"] for s in sets)
+    always = [n for n in names if all(rows[s][n]["correctly_rounded_pct"] == 100.0 for s in sets)]
+    within = [n for n in names if n not in always
+              and all(rows[s][n]["within_1_ulp_pct"] == 100.0 for s in sets)]
+    failing = [f"{n} ({', '.join(f'{rows[s][n][k]} {what} in {s}' for s in sets for k, what in (('no_root_or_nan', 'no root or NaN'), ('outside_unit_interval', 'outside [0, 1]')) if rows[s][n][k])})"
+               for n in names if any(rows[s][n]["failures_pct"] for s in sets)]
+    browsers = [n for n in names if "eps 1e-7" in n]
+    lines = [
+        f"- Correctly rounded in all {total} cases: " + (", ".join(always) if always else "no solver") + ".",
+        "- Within 1 ulp in every case without being always correctly rounded: "
+        + (", ".join(within) if within else "no other solver") + ".",
+        "- At the browsers' default tolerance (eps 1e-7) the median error on random inputs is "
+        + ", ".join(f"{_fmt(rows['random'][n]['median_ulps'], 1)} ulps ({n})" for n in browsers)
+        + f": their test |x(t) - x| < eps is on the residual, which leaves t up to about eps / x'(t) from the "
+        f"root: with x'(t) near 1 and t near 1, up to 1e-7 / 2^-53 = {1e-7 / 2.0 ** -53:.1e} ulps; at eps 1e-12 the classic "
+        f"solver's median is {_fmt(rows['random']['WebKit/Chromium classic, eps 1e-12']['median_ulps'], 2)} ulps.",
+        "- Failures (no root, NaN, or t outside [0, 1]): " + ("; ".join(failing) if failing else "none") + ".",
+        f"- The floor ({floor}): median / max {_fmt(rows['random'][floor]['median_ulps'], 2)} / "
+        f"{_fmt(rows['random'][floor]['max_ulps'], 2)} ulps on random inputs and "
+        f"{_fmt(rows['adversarial'][floor]['median_ulps'], 2)} / {_fmt(rows['adversarial'][floor]['max_ulps'], 2)} "
+        "on adversarial ones: rounding the tangents alone moves the root by more than an ulp where the "
+        "segment is flat at the root (a tangent near zero, or keys whose differences are subnormal), so a "
+        "solver that takes double tangents cannot be correctly rounded there, however exact it is; "
+        "`accurate` takes the keys.",
+    ]
+    return "\n".join(lines)
+
+
+def _solvers_section(study, rel):
+    rows = study["portable"]
+    tables = [f"**{s} inputs** ({next(iter(r.values()))['cases']} cases):\n\n" + solver_table(r)
+              for s, r in rows.items()]
+    return "\n\n".join([
+        "## 8. How the inverse solvers in use today fare",
+        "The paper's problem, t with P(t) = y on a cubic segment, is solved every frame by browsers (CSS "
+        "`cubic-bezier()` easing), Blender (F-curves) and SciPy. `pchip.study.solvers` runs our ports of them "
+        "(`pchip.study.ported_solvers`, written from the upstream sources and each checked against "
+        "hand-worked cases of its algorithm in `tests/test_ported_solvers.py`) and the paper's and this "
+        f"project's solvers on {study['cases_per_set']} PCHIP segments per set (seed {study['seed']}): random "
+        "keys, increasing keys, and the adversarial families (flat end tangents with y a few ulps from that "
+        "end, y within ulps of a key, tiny spans far from zero, very unequal neighbour steps, decreasing, "
+        "subnormal and huge keys). The reference is the exact root t* of the exact PCHIP (mpmath, 60 digits), "
+        "the error |t - t*| in ulps of t*; error statistics are over each solver's non-failed cases.",
+        "How each gets the segment: this project's solvers and the paper's take the keys; Blender, SciPy and "
+        "numpy.roots take the Hermite segment with the exact tangents rounded to doubles (Blender through its "
+        "Bezier control values); the browsers take the CSS timing function the segment is, normalised to "
+        "[0, 1] (p1x = m1 / 3 d, p2x = 1 - m2 / 3 d, target (y - x1) / d, each rounded), which is the same "
+        "parameter t, so their error is read against the same t*. Blender's transcendental functions and the "
+        "paper's Cardano run correctly rounded (MPFR), so every row here is the same on every machine; "
+        "numpy.roots and SciPy call LAPACK, whose kernels depend on the CPU: their rows, and the times per "
+        "inversion, are in [machine.md](machine.md).",
+        "\n\n".join(tables),
+        f"![The solvers in use]({rel('study_solvers.png')})",
+        "**Reading.**\n\n" + _solver_findings(rows),
+    ])
+
+
+def _solvers_machine_section(entry):
+    if entry is None:
+        return "## The solvers in use\n\nNot measured in this run."
+    tables = [f"**{s} inputs** ({next(iter(r.values()))['cases']} cases):\n\n" + solver_table(r)
+              for s, r in entry["rows"].items()]
+    t = entry["timing"]
+    time_rows = [[name, _fmt(v["ns"], 1), v["how"]] for name, v in t["solvers"].items()]
+    return "\n\n".join([
+        "## The solvers in use: the rows that call LAPACK, and the times",
+        "REPORT section 8 has the portable rows; these two call LAPACK (through numpy.roots' companion "
+        "matrix and SciPy's root finder), whose kernels OpenBLAS picks by CPU.",
+        "\n\n".join(tables),
+        f"Time per inversion on {t['cases']} random cases (median of 3 runs): batched over NumPy arrays, or "
+        "one Python call per inversion for the ports and the libraries (so those times are Python's, not "
+        "the C originals').",
+        _table(["solver", "ns per inversion", "how"], time_rows),
     ])
 
 
@@ -394,6 +544,11 @@ def render(data, zoom, figures_dir, results_dir):
                                                                     "with inputs of this kind"
                                                                     if not attainable else "")) + " (sections 2-3).",
             "- Timing ratio: measured per machine ([machine.md](machine.md)).",
+            "- The solvers in use (section 8): correctly rounded in every case: "
+            + (", ".join(n for n in data["solvers_in_use"]["portable"]["random"]
+                         if not n.startswith("floor") and all(
+                             r[n]["correctly_rounded_pct"] == 100.0 for r in data["solvers_in_use"]["portable"].values()))
+               or "none") + "." if "solvers_in_use" in data else "- The solvers in use: not measured in this run.",
             "- Figures 1-6: reconstructed from the captions; each caption's claim is tested on the plotted data "
             "(`tests/test_figures.py`).",
             "- Unexplained: " + ("; ".join(unexplained) if unexplained else "nothing") + ".",
@@ -406,6 +561,8 @@ def render(data, zoom, figures_dir, results_dir):
         "and JAX's timings, with the verdict on the paper's ratio, are in [machine.md](machine.md).",
         _zoom_section(zoom),
         "## 7. The figures\n\n| | |\n|---|---|\n" + figs,
+        _solvers_section(data["solvers_in_use"], rel) if "solvers_in_use" in data else
+        "## 8. How the inverse solvers in use today fare\n\nNot measured in this run.",
     ]) + "\n"
 
 
@@ -451,6 +608,7 @@ def render_machine(machine, times, portable):
         "NumPy's long double pow, atan2, cos and sin run on the C library's x87 routines, and float32 on "
         "NumPy's own float32 code, both chosen per platform.",
         _timing_section(times),
+        _solvers_machine_section(times.get("solvers_in_use")),
     ]) + "\n"
 
 
@@ -512,7 +670,23 @@ def readme_summary(data):
         "* **Timing** is a property of the machine: the verdict on the paper's ratio, for the machine that "
         "made these results, is in `results/machine.md`.",
     ]
+    if "solvers_in_use" in data:
+        lines.append(_solvers_readme_line(data["solvers_in_use"]))
     return "\n".join(lines)
+
+
+def _solvers_readme_line(study):
+    rows = study["portable"]
+    sets = list(rows)
+    names = [n for n in rows[sets[0]] if not n.startswith("floor")]
+    exact = [n for n in names if all(rows[s][n]["correctly_rounded_pct"] == 100.0 for s in sets)]
+    failing = [n for n in names if any(rows[s][n]["failures_pct"] for s in sets)]
+    browser = rows["random"]["Chromium gfx::CubicBezier, eps 1e-7"]
+    return (f"* **The solvers in use** ({study['cases_per_set']} cases in each of {len(sets)} sets, report section 8): "
+            "correctly rounded in every case: " + (", ".join(exact) or "none") + "; Chromium's "
+            f"`gfx::CubicBezier` at its default tolerance has a median error of {_fmt(browser['median_ulps'], 1)} "
+            "ulps on random inputs; " + (", ".join(failing) if failing else "none")
+            + " sometimes return no root or a root outside [0, 1].")
 
 
 def replace_block(text, name, body, source="the text"):

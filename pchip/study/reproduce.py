@@ -42,10 +42,10 @@ __all__ = ["SCALES", "SEED", "CAMERA_EXAMPLES", "section3", "machine_rows", "cam
 SCALES = {
     "full": dict(roots=10_000_000, robustness=1_000_000, hypotheses=1_000_000, split=10_000,
                  calls=1_000_000_000, jax_calls=2_000_000, batch=2_000_000,
-                 solvers=8_000, solver_timing=2_000),
+                 solvers=8_000, solver_timing=2_000, configuration_calls=100_000_000),
     "quick": dict(roots=1_000_000, robustness=200_000, hypotheses=100_000, split=1_000,
                   calls=10_000_000, jax_calls=20_000, batch=200_000,
-                  solvers=500, solver_timing=200),
+                  solvers=500, solver_timing=200, configuration_calls=2_000_000),
 }
 SEED = 20140513
 
@@ -163,7 +163,8 @@ def run(scale="full", out=None, progress=True):
         in_use = solvers.study(n["solvers"], SEED, progress=progress)
         data["solvers_in_use"] = {k: v for k, v in in_use.items() if k != "platform"}
         figures.save(figures.solvers_in_use(in_use["portable"]), figures_dir / "study_solvers")
-        times = timing.timing(n["calls"], n["jax_calls"], batch=n["batch"], seed=SEED, progress=progress)
+        times = timing.timing(n["calls"], n["jax_calls"], batch=n["batch"], seed=SEED, progress=progress,
+                              configuration_calls=n["configuration_calls"])
         times = {"scale": scale, "platform": machine["platform"], **times,
                  "solvers_in_use": {"cases_per_set": in_use["cases_per_set"], "rows": in_use["platform"],
                                     "timing": solvers.timings(n["solver_timing"], SEED)}}

@@ -8,6 +8,11 @@ sets, one call at a time in C++.  Two ways to redo that here:
   Newton's method of Eqs. 10-11) with the system C++ compiler at ``-O2`` for
   the baseline x86-64 target (no FMA), and times the loop in C++.  This is
   the paper's set-up and gives the headline numbers.
+* :func:`compiled_configurations` builds and times the same listing under
+  each of :data:`CONFIGURATIONS` (-O0 to -O3, -ffast-math, and 32-bit x87
+  and SSE2 builds, which need a multilib toolchain): does any of them give the
+  paper's ratio?  Each row also records which floating-point unit the build's
+  own arithmetic runs on, and how far its answers are from the -O2 build's.
 * :func:`scalar_loop` makes the same loop a jit-compiled JAX ``fori_loop``
   whose body calls the solver once on parameter set ``i mod 1000``.  XLA's
   CPU runtime executes such scalar loop bodies with a per-operation overhead,
@@ -23,6 +28,8 @@ from __future__ import annotations
 
 import functools
 import os
+import platform
+import re
 import shutil
 import subprocess
 import tempfile
@@ -36,8 +43,10 @@ from .. import paper
 from .experiments import PAPER
 from .sampling import sample
 
-__all__ = ["in_x64", "PARAMETER_SETS", "LISTING", "parameters", "compiler", "build_listing", "run_listing",
-           "compiled_listing", "median_seconds", "scalar_solvers", "scalar_loop", "batched", "timing"]
+__all__ = ["in_x64", "PARAMETER_SETS", "LISTING", "BASELINE_FLAGS", "CONFIGURATIONS", "TIMING_TOLERANCE",
+           "MULTILIB_HOWTO", "parameters", "compiler", "ratio_agrees", "build_listing", "run_listing",
+           "compiled_listing", "multilib_missing", "floating_point", "compiled_configurations",
+           "median_seconds", "scalar_solvers", "scalar_loop", "batched", "timing"]
 
 def in_x64(function):
     """Run ``function`` with JAX's 64-bit mode on for its duration only (a scoped
@@ -63,6 +72,30 @@ def parameters(seed=0, n=PARAMETER_SETS, distribution="unordered"):
 #: The paper's C++ listings (package data).
 LISTING = resources.files(__package__) / "csrc" / "paper_listing.cpp"
 
+#: The headline build's flags (with -std=c++11): -O2 for the compiler's
+#: default target, baseline x86-64 on x86-64 (SSE2, no FMA contraction).
+BASELINE_FLAGS = ("-O2",)
+
+#: The named builds of the listing timed by :func:`compiled_configurations`
+#: (each with -std=c++11).  The 32-bit ones need a multilib toolchain.
+CONFIGURATIONS = (
+    ("-O0", ("-O0",)),
+    ("-O1", ("-O1",)),
+    ("-O2", BASELINE_FLAGS),
+    ("-O3", ("-O3",)),
+    ("-O2 -ffast-math", ("-O2", "-ffast-math")),
+    ("32-bit x87", ("-O2", "-m32", "-mfpmath=387")),
+    ("32-bit SSE2", ("-O2", "-m32", "-msse2", "-mfpmath=sse")),
+)
+
+#: The timing ratio agrees when within this much of the paper's (the rule of
+#: REPORT's timing verdict; here so that timing need not import report).
+TIMING_TOLERANCE = 0.3
+
+#: What a row says when the 32-bit builds cannot be made.
+MULTILIB_HOWTO = ("not built: this C++ compiler cannot build 32-bit x86 programs; install a multilib "
+                  "toolchain (Debian/Ubuntu: apt-get install g++-multilib)")
+
 
 def compiler():
     """The C++ compiler used for the listing ($CXX, else g++, else c++), or None."""
@@ -72,19 +105,29 @@ def compiler():
     return None
 
 
-def build_listing(directory):
-    """Compile the paper's listing into ``directory``; returns the executable's path."""
+def ratio_agrees(ratio, paper=PAPER["analytic_over_newton"]):
+    """The analytic / Newton time ratio agrees within :data:`TIMING_TOLERANCE` of the paper's."""
+    return abs(ratio - paper) <= TIMING_TOLERANCE
+
+
+def _first_line(text):
+    return (text.strip().splitlines() or ["no message"])[0]
+
+
+def build_listing(directory, flags=BASELINE_FLAGS):
+    """Compile the paper's listing into ``directory`` with ``flags`` (and -std=c++11);
+    returns the executable's path."""
     cxx = compiler()
     if cxx is None:
         raise OSError("no C++ compiler found (set CXX): the compiled timing needs one")
     exe = Path(directory) / "paper_listing"
     source = Path(directory) / "paper_listing.cpp"
     source.write_text(LISTING.read_text())
-    done = subprocess.run([cxx, "-O2", "-std=c++11", "-o", str(exe), str(source)],
+    done = subprocess.run([cxx, *flags, "-std=c++11", "-o", str(exe), str(source)],
                           capture_output=True, text=True)
     if done.returncode:
-        first = (done.stderr.strip().splitlines() or ["no message"])[0]
-        raise OSError(f"compiling the paper's listing with {cxx} failed (exit {done.returncode}): {first}")
+        raise OSError(f"compiling the paper's listing with {cxx} {' '.join(flags)} failed "
+                      f"(exit {done.returncode}): {_first_line(done.stderr)}")
     return exe
 
 
@@ -112,6 +155,140 @@ def compiled_listing(calls, seed=0):
         newton_ns, analytic_ns, _ = run_listing(exe, "time", params, calls)
     return {"newton": float(newton_ns), "analytic": float(analytic_ns),
             "compiler": Path(compiler()).name, "flags": "-O2 -std=c++11"}
+
+
+#: A trivial program that needs what the listing needs (libstdc++, libm, stdio).
+_PROBE = """#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+int main(int argc, char **){
+    std::vector<double> v(1, std::pow(2., argc));
+    auto t = std::chrono::steady_clock::now();
+    (void)t;
+    std::printf("%g\\n", v[0]);
+    return 0;
+}
+"""
+
+
+def _on_x86():
+    return platform.machine().lower() in ("x86_64", "amd64", "i386", "i686", "x86")
+
+
+def _error_line(text):
+    """The compiler's first line that names an error (else its first line)."""
+    lines = text.strip().splitlines() or ["no message"]
+    return next((line for line in lines if "error" in line.lower() or "cannot find" in line.lower()), lines[0])
+
+
+def multilib_missing(directory, cxx=None):
+    """None when ``cxx`` builds and runs a trivial 32-bit (-m32) C++ program here;
+    else (the one-line how-to-get-it, the reason) for the rows that need one."""
+    cxx = cxx or compiler()
+    if not _on_x86():
+        return ("not built: the 32-bit x86 builds need an x86 machine", f"this is {platform.machine()}")
+    source, exe = Path(directory) / "probe_m32.cpp", Path(directory) / "probe_m32"
+    source.write_text(_PROBE)
+    done = subprocess.run([cxx, "-m32", "-std=c++11", "-o", str(exe), str(source)],
+                          capture_output=True, text=True)
+    if done.returncode:
+        return MULTILIB_HOWTO, (f"{Path(cxx).name} -m32 (exit {done.returncode}): "
+                                f"{_error_line(done.stderr + done.stdout)}")
+    try:
+        ran = subprocess.run([str(exe)], capture_output=True, text=True)
+        failure = f"exit {ran.returncode}: {_error_line(ran.stderr)}" if ran.returncode else None
+    except OSError as error:
+        failure = str(error)
+    if failure:
+        return ("not built: this machine cannot run 32-bit x86 programs (a kernel without IA-32 emulation)",
+                f"running a -m32 program failed ({failure})")
+    return None
+
+
+#: x87 and scalar SSE arithmetic (double and single) in AT&T or Intel syntax.
+_X87 = re.compile(r"^\s*f(add|sub|subr|mul|div|divr)[pls]?\b|^\s*fsqrt\b", re.MULTILINE)
+_SSE = re.compile(r"^\s*v?(add|sub|mul|div|sqrt)s[sd]\b|^\s*v?f(n?)m(add|sub)\d*s[sd]\b", re.MULTILINE)
+
+
+def floating_point(directory, flags, cxx=None):
+    """Which unit the build's own arithmetic runs on: the compiler's __FLT_EVAL_METHOD__
+    (2: x87 extended precision; 0: each operation rounded to double) and the
+    x87 and SSE arithmetic instructions in the listing's assembly.  (The C
+    library's pow, atan2, cos and sin are the library's, whatever the flags.)"""
+    cxx = cxx or compiler()
+    macros = subprocess.run([cxx, *flags, "-std=c++11", "-dM", "-E", "-x", "c++", os.devnull],
+                            capture_output=True, text=True, check=True).stdout
+    found = re.search(r"#define __FLT_EVAL_METHOD__ (-?\d+)", macros)
+    eval_method = int(found.group(1)) if found else None
+    if not _on_x86():          # other instruction sets spell their own arithmetic fadd, fmul ...
+        return {"unit": platform.machine(), "flt_eval_method": eval_method,
+                "x87_arithmetic_instructions": None, "sse_arithmetic_instructions": None}
+    source, assembly = Path(directory) / "paper_listing.cpp", Path(directory) / "paper_listing.s"
+    source.write_text(LISTING.read_text())
+    subprocess.run([cxx, *flags, "-std=c++11", "-S", "-o", str(assembly), str(source)],
+                   capture_output=True, text=True, check=True)
+    text = assembly.read_text()
+    x87, sse = len(_X87.findall(text)), len(_SSE.findall(text))
+    unit = "x87" if x87 and not sse else "SSE" if sse and not x87 else "mixed" if x87 else "none found"
+    return {"unit": unit, "flt_eval_method": eval_method,
+            "x87_arithmetic_instructions": x87, "sse_arithmetic_instructions": sse}
+
+
+def compiled_configurations(calls, seed=0, progress=False, configurations=CONFIGURATIONS):
+    """Build and time the paper's listing under each named configuration.
+
+    One row per configuration: its ``name`` and ``flags`` (each also with
+    -std=c++11), ``newton_ns_per_call``, ``analytic_ns_per_call``,
+    ``analytic_over_newton`` and ``agrees`` (:func:`ratio_agrees`), the
+    ``floating_point`` unit of its arithmetic (:func:`floating_point`), and
+    ``eval_max_abs_diff`` (newton, analytic) of its answers on the timed
+    parameter sets from the -O2 build's.  A configuration that cannot be built
+    here (no C++ compiler; no 32-bit toolchain for -m32) gets a row with
+    ``missing`` (one line: how to get it) and ``reason`` instead of the numbers.
+    """
+    cxx = compiler()
+    params = parameters(seed)
+    configurations = items = [(name, tuple(flags)) for name, flags in configurations]
+    if progress:
+        from tqdm.auto import tqdm
+        items = tqdm(configurations, desc="timing (compiler configurations)", leave=False)
+    if cxx is None:
+        return [{"name": name, "flags": " ".join(flags),
+                 "missing": "not built: no C++ compiler found; install g++ (Debian: apt-get install g++) or set CXX",
+                 "reason": "no $CXX, g++, c++ or clang++ on PATH"} for name, flags in items]
+    rows, answers = [], {}
+    with tempfile.TemporaryDirectory() as tmp:
+        m32 = {}
+        for k, (name, flags) in enumerate(items):
+            row = {"name": name, "flags": " ".join(flags)}
+            if "-m32" in flags:
+                if "missing" not in m32:
+                    m32["missing"] = multilib_missing(tmp, cxx)
+                if m32["missing"] is not None:
+                    row["missing"], row["reason"] = m32["missing"]
+                    rows.append(row)
+                    continue
+            folder = Path(tmp) / f"configuration_{k}"
+            folder.mkdir()
+            exe = build_listing(folder, flags)
+            answers[k] = run_listing(exe, "eval", params).reshape(-1, 2)
+            newton_ns, analytic_ns, _ = run_listing(exe, "time", params, calls)
+            ratio = float(analytic_ns) / float(newton_ns)
+            rows.append({**row, "newton_ns_per_call": float(newton_ns), "analytic_ns_per_call": float(analytic_ns),
+                         "analytic_over_newton": ratio, "agrees": bool(ratio_agrees(ratio)),
+                         "floating_point": floating_point(folder, flags, cxx)})
+        baseline = [k for k, (_, flags) in enumerate(configurations) if flags == BASELINE_FLAGS and k in answers]
+        if baseline:
+            reference = answers[baseline[0]]
+        else:
+            (Path(tmp) / "baseline").mkdir()
+            reference = run_listing(build_listing(Path(tmp) / "baseline"), "eval", params).reshape(-1, 2)
+    for k, row in enumerate(rows):
+        if k in answers:
+            diff = np.abs(answers[k] - reference)
+            row["eval_max_abs_diff"] = {"newton": float(np.max(diff[:, 0])), "analytic": float(np.max(diff[:, 1]))}
+    return rows
 
 
 def median_seconds(call, repeats):
@@ -177,14 +354,18 @@ def batched(solver, size, seed=0, repeats=5, backend="numpy"):
 
 
 @in_x64
-def timing(calls, jax_calls, batch=1_000_000, seed=0, progress=False):
+def timing(calls, jax_calls, batch=1_000_000, seed=0, progress=False, configuration_calls=None):
     """The Section III timing table: compiled scalar loops and batched throughput.
 
     ``calls`` compiled C++ calls per method (the paper's 1e9 in the full run);
-    ``jax_calls`` per method for the JAX scalar loops.
+    ``jax_calls`` per method for the JAX scalar loops; ``configuration_calls``
+    per method and compiler configuration (:func:`compiled_configurations`;
+    ``calls`` unless given).
     """
     from .. import solver as inv
     compiled = compiled_listing(calls, seed)
+    configuration_calls = calls if configuration_calls is None else configuration_calls
+    configurations = compiled_configurations(configuration_calls, seed, progress=progress)
     solvers = scalar_solvers()
     names = list(solvers)
     if progress:
@@ -216,4 +397,6 @@ def timing(calls, jax_calls, batch=1_000_000, seed=0, progress=False):
         "batch_size": int(batch),
         "numpy_batched_ns_per_call": numpy_batch,
         "jax_batched_ns_per_call": jax_batch,
+        "configuration_calls": int(configuration_calls),
+        "configurations": configurations,
     }
