@@ -34,6 +34,14 @@ def test_accurate_is_correctly_rounded_and_fast_within_8_ulps():
     assert not [c for c, t in zip(rows, fast.tolist()) if not oracle.within_ulps_hermite(*c, t, 8)]
     scalars = [pchip.inverse_hermite(*c) for c in rows[:200]]
     assert scalars == accurate[:200].tolist()
+    # JAX's accurate inverse gives the same (correctly rounded) doubles, under jit and vmap too.
+    import jax
+    import pchip.jax as pj
+    with jax.enable_x64(True):
+        direct = np.asarray(pj.inverse_hermite(*args))
+        mapped = np.asarray(jax.jit(jax.vmap(lambda *a: pj.hermite_inverse_kernel(*a, "accurate")))(*args))
+    np.testing.assert_array_equal(direct, accurate)
+    np.testing.assert_array_equal(mapped, accurate)
 
 
 def test_conventions_and_broadcasting():
