@@ -408,7 +408,23 @@ def solver_table(rows):
     return _table(_SOLVER_HEADER, _solver_rows(rows))
 
 
-def _solver_findings(rows):
+def _floor_line(floor, rows, by_keys):
+    parts = []
+    for s in rows:
+        split = by_keys.get(s, {}) if by_keys else {}
+        normal, sub = split.get("normal keys"), split.get("subnormal keys")
+        text = f"{s}: median / max {_fmt(rows[s][floor]['median_ulps'], 2)} / {_fmt(rows[s][floor]['max_ulps'], 2)} ulps"
+        if normal is not None and sub is not None:
+            text += (f" (max {_fmt(normal['max_ulps'], 2)} over the {normal['cases']} cases with normal keys, "
+                     f"{_fmt(sub['max_ulps'], 2)} over the {sub['cases']} with a subnormal key)")
+        parts.append(text)
+    return (f"- The floor ({floor}): " + "; ".join(parts) + ". This counts the rounding of the root itself; beyond it, "
+            "rounding the tangents costs little where the keys are normal doubles, and much where a key is "
+            "subnormal (a subnormal tangent keeps few significant bits): a solver fed those doubles cannot be "
+            "correctly rounded there however exact it is, while `accurate` takes the keys.")
+
+
+def _solver_findings(rows, by_keys=None):
     """Sentences read off the rows (no number in them is typed in)."""
     sets = list(rows)
     names = [n for n in rows[sets[0]] if not n.startswith("floor")]
@@ -430,13 +446,7 @@ def _solver_findings(rows):
         f"root: with x'(t) near 1 and t near 1, up to 1e-7 / 2^-53 = {1e-7 / 2.0 ** -53:.1e} ulps; at eps 1e-12 the classic "
         f"solver's median is {_fmt(rows['random']['WebKit/Chromium classic, eps 1e-12']['median_ulps'], 2)} ulps.",
         "- Failures (no root, NaN, or t outside [0, 1]): " + ("; ".join(failing) if failing else "none") + ".",
-        f"- The floor ({floor}): median / max {_fmt(rows['random'][floor]['median_ulps'], 2)} / "
-        f"{_fmt(rows['random'][floor]['max_ulps'], 2)} ulps on random inputs and "
-        f"{_fmt(rows['adversarial'][floor]['median_ulps'], 2)} / {_fmt(rows['adversarial'][floor]['max_ulps'], 2)} "
-        "on adversarial ones: rounding the tangents alone moves the root by more than an ulp where the "
-        "segment is flat at the root (a tangent near zero, or keys whose differences are subnormal), so a "
-        "solver that takes double tangents cannot be correctly rounded there, however exact it is; "
-        "`accurate` takes the keys.",
+        _floor_line(floor, rows, by_keys),
     ]
     return "\n".join(lines)
 
@@ -466,7 +476,7 @@ def _solvers_section(study, rel):
         "inversion, are in [machine.md](machine.md).",
         "\n\n".join(tables),
         f"![The solvers in use]({rel('study_solvers.png')})",
-        "**Reading.**\n\n" + _solver_findings(rows),
+        "**Reading.**\n\n" + _solver_findings(rows, study.get("floor_by_keys")),
     ])
 
 

@@ -42,7 +42,6 @@ the machine results (:data:`PLATFORM_SOLVERS`).
 from __future__ import annotations
 
 import math
-import time
 from fractions import Fraction
 
 import numpy as np
@@ -52,9 +51,10 @@ from .. import solver as inv
 from ..backend import NUMPY
 from . import correctly_rounded, ported_solvers as ports
 from .sampling import adversarial, sample
+from .timing import median_seconds
 
 __all__ = ["SETS", "PORTABLE_SOLVERS", "PLATFORM_SOLVERS", "FLOOR", "BROWSER_EPSILONS", "cases",
-           "rounded_tangents", "solve_all", "statistics", "study", "timings"]
+           "rounded_tangents", "solve_all", "statistics", "subnormal_keys", "study", "timings"]
 
 SETS = ("random", "increasing", "adversarial")
 
@@ -217,9 +217,16 @@ def statistics(t, t_exact, t_rounded):
     return row
 
 
+def subnormal_keys(rows):
+    """Mask of the cases with a subnormal key (their tangents, rounded, keep few significant bits)."""
+    keys = np.abs(np.asarray(rows[:4], dtype=np.float64))
+    return np.any((keys > 0) & (keys < np.finfo(np.float64).smallest_normal), axis=0)
+
+
 def study(n, seed, progress=False):
-    """The study's rows: {"portable": {set: {solver: row}}, "platform": {...}, "cases": n}."""
-    portable, platform = {}, {}
+    """The study's rows: {"portable": {set: {solver: row}}, "platform": {...}, "cases_per_set": n,
+    "floor_by_keys": {set: {"subnormal keys": row or None, "normal keys": row}}}."""
+    portable, platform, floor = {}, {}, {}
     for name, rows in cases(n, seed).items():
         solved = solve_all(rows, progress=progress)
         t_exact, t_rounded = solved["t*"], solved["correctly rounded"]
@@ -227,17 +234,11 @@ def study(n, seed, progress=False):
                  for s in PORTABLE_SOLVERS + PLATFORM_SOLVERS + (FLOOR,)}
         portable[name] = {s: stats[s] for s in PORTABLE_SOLVERS + (FLOOR,)}
         platform[name] = {s: stats[s] for s in PLATFORM_SOLVERS}
-    return {"cases_per_set": int(n), "seed": int(seed), "portable": portable, "platform": platform}
-
-
-def _median_time(call, repeats=3):
-    call()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        call()
-        times.append(time.perf_counter() - start)
-    return float(np.median(times))
+        sub = subnormal_keys(rows)
+        floor[name] = {label: statistics(solved[FLOOR][mask], t_exact[mask], t_rounded[mask]) if mask.any() else None
+                       for label, mask in (("subnormal keys", sub), ("normal keys", ~sub))}
+    return {"cases_per_set": int(n), "seed": int(seed), "portable": portable, "platform": platform,
+            "floor_by_keys": floor}
 
 
 def timings(n, seed):
@@ -246,10 +247,10 @@ def timings(n, seed):
     out = {}
     with np.errstate(all="ignore"):
         for name, f in _key_solvers().items():
-            out[name] = {"ns": 1e9 * _median_time(lambda: f(x0, x1, x2, x3, y)) / y.size, "how": "batched"}
+            out[name] = {"ns": 1e9 * median_seconds(lambda: f(x0, x1, x2, x3, y), 3) / y.size, "how": "batched"}
         tangents = [rounded_tangents(*row) for row in zip(x0, x1, x2, x3)]
         args = [(a, b, m[0], m[1], v) for a, b, m, v in zip(x1.tolist(), x2.tolist(), tangents, y.tolist())]
         for name, f in _hermite_solvers().items():
-            out[name] = {"ns": 1e9 * _median_time(lambda: [f(*a) for a in args]) / len(args),
+            out[name] = {"ns": 1e9 * median_seconds(lambda: [f(*a) for a in args], 3) / len(args),
                          "how": "per call, Python"}
     return {"cases": int(y.size), "solvers": out}
