@@ -1,6 +1,8 @@
 # make reproduce : every figure and table of the paper (results/, figures/, README's block)
 # make test      : the test suite (notebooks included)
 # make verify    : regenerate everything into build/verify and compare with what is committed
+# make book      : execute every notebook and render them, README.md and results/*.md as HTML (build/book/html)
+# make book-check: the same book (built if out of date) loaded page by page in headless chromium
 # They create .venv with `python3 -m venv` and install the exact versions of
 # requirements.lock (the ones that made the committed results) when needed.
 PYTHON ?= python3
@@ -8,7 +10,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: reproduce quick test verify readme figures benchmark mutation lock clean
+.PHONY: reproduce quick test verify readme figures benchmark mutation lock clean book book-check
 
 PIP := $(BIN)/python -m pip --disable-pip-version-check
 
@@ -40,7 +42,7 @@ readme: $(STAMP)
 lock:
 	rm -rf build/lock-venv
 	$(PYTHON) -m venv build/lock-venv
-	build/lock-venv/bin/python -m pip install --quiet --disable-pip-version-check ".[study,test]"
+	build/lock-venv/bin/python -m pip install --quiet --disable-pip-version-check ".[study,test,book]"
 	build/lock-venv/bin/python -m pip freeze --exclude-editable | grep -v "^pchip" > requirements.lock
 
 benchmark: $(STAMP)
@@ -56,6 +58,31 @@ mutation: $(STAMP)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check "mutmut==3.8.1"
 	PCHIP_TEST_BUDGET=0.05 $(BIN)/mutmut run --max-children 2 $(MUTATED)
 	$(BIN)/mutmut results
+
+# The book's packages (Sphinx, myst-nb, the theme, MathJax) are pinned in
+# requirements.lock with the rest, so $(STAMP) installs them and the book has no
+# stamp of its own: `make test` builds the book too (tests/test_book.py), and
+# one environment keeps one set of versions.  `make book` always renders (every
+# notebook executed again); `make book-check` renders only when an input is newer
+# than the last build.  The build and the check need no network; book-check
+# installs Debian's chromium (apt-get, as root) when it is missing.
+BOOK        := build/book
+BOOK_STAMP  := $(BOOK)/.built
+BOOK_INPUTS := README.md $(wildcard notebooks/*.ipynb results/*.md figures/* book/*.py book/extra/*) \
+	$(shell find pchip -name '*.py' -o -name '*.json' -o -name '*.mplstyle' -o -name '*.cpp')
+CHROMIUM    ?= chromium
+
+book: $(STAMP)
+	$(BIN)/python book/build.py $(BOOK)
+	touch $(BOOK_STAMP)
+
+$(BOOK_STAMP): $(STAMP) $(BOOK_INPUTS)
+	$(BIN)/python book/build.py $(BOOK)
+	touch $(BOOK_STAMP)
+
+book-check: $(BOOK_STAMP)
+	command -v $(CHROMIUM) >/dev/null 2>&1 || { apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y chromium; }
+	CHROMIUM=$(CHROMIUM) $(BIN)/python book/check.py --html $(BOOK)/html --screenshots $(BOOK)/screenshots
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .hypothesis mutants

@@ -23,3 +23,9 @@ dependencies:
   - ipykernel>=6.29
   - pip:
       - -e ".[study,test]"
+      # the book extra (make book), from PyPI, the same ranges as pyproject.toml's
+      - sphinx>=8.2,<10
+      - myst-nb>=1.3,<2
+      - myst-parser>=4,<6
+      - sphinx-book-theme>=1.1,<2
+      - sphinx-mathjax-offline>=0.0.2,<0.1

@@ -568,7 +568,9 @@ def render(data, zoom, figures_dir, results_dir):
         hyp_text,
         _split_section(data["error_split"], rel),
         "## 5. Timing\n\nTimes are a property of the machine that runs them: the compiled listing's "
-        "and JAX's timings, with the verdict on the paper's ratio, are in [machine.md](machine.md).",
+        "and JAX's timings, with the verdict on the paper's ratio, are in [machine.md](machine.md), and so is "
+        "the listing timed under other compiler configurations (-O0 to -O3, -ffast-math, 32-bit x87 and "
+        "SSE2 builds) with the verdict on which of them, if any, gives the paper's 2.0 +- 0.3.",
         _zoom_section(zoom),
         "## 7. The figures\n\n| | |\n|---|---|\n" + figs,
         _solvers_section(data["solvers_in_use"], rel) if "solvers_in_use" in data else

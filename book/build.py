@@ -1,0 +1,43 @@
+"""Build the book: ``python book/build.py [OUT]`` (default ``build/book``; ``make book``).
+
+Runs Sphinx with myst-nb (configuration: ``book/conf.py``) on the repository
+root into ``OUT/html``; myst-nb executes every notebook on the way (their
+images go to ``OUT/jupyter_execute``).  ``-E`` re-reads every page, so every
+notebook runs again on every build; ``-W --keep-going`` makes every Sphinx
+warning (a broken link, a missing image) an error, reported all at once, and
+a cell that raises stops the build; ``-T`` prints that cell and its traceback.  ``OUT/html`` is emptied first, so a removed notebook
+leaves no stale page behind.  No network is used.
+"""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_OUT = ROOT / "build" / "book"
+
+
+def command(out, quiet=False, source=ROOT):
+    """The sphinx-build command line that renders the book (of ``source``) into ``out/html``."""
+    out = Path(out)
+    return [sys.executable, "-m", "sphinx", "-b", "html", "-E", "-W", "--keep-going", "-T",
+            *(["-q"] if quiet else []),
+            "-c", str(ROOT / "book"), "-d", str(out / "doctrees"), str(source), str(out / "html")]
+
+
+def build(out=DEFAULT_OUT, quiet=False, source=ROOT, **run_options):
+    """Render the book into ``out/html``; returns the CompletedProcess (``run_options`` go to
+    subprocess.run: ``check=True`` raises on failure, ``capture_output=True`` keeps the log)."""
+    out = Path(out)
+    shutil.rmtree(out / "html", ignore_errors=True)
+    return subprocess.run(command(out, quiet, source), cwd=source, **run_options)
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    out = Path(argv[0]) if argv else DEFAULT_OUT
+    return build(out).returncode
+
+
+if __name__ == "__main__":
+    sys.exit(main())
