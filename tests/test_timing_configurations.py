@@ -144,6 +144,7 @@ def _row(name, flags, newton, analytic, unit="SSE"):
 def test_the_timing_section_renders_with_and_without_configurations():
     old = json.loads((ROOT / "results" / "timing.json").read_text())
     old.pop("configurations", None)
+    old.pop("configuration_calls", None)
     text = report._timing_section(old)
     assert "not timed under other compiler configurations" in text and "## Timing" in text
 
