@@ -12,9 +12,9 @@ and y(t) likewise.  A browser maps an input progress x to t with x(t) = x
 :meth:`CubicBezier.parameter` returns the double nearest the exact root of
 the curve with the given doubles: 3 p1x and 1 - p2x are never rounded.  How:
 
-1. a candidate t: the Hermite solver's root of the curve with the tangents
-   rounded to doubles, then one Newton step on the exact curve's residual
-   (double-double), so that it is within about an ulp of the answer;
+1. a candidate t: bisection of x(t) <= x in double (geometric midpoints,
+   then halvings, to about 2^-30 of t), then two Newton steps on the exact
+   curve's residual in double-double, so that it is within about an ulp;
 2. the candidate is the correctly rounded root exactly when x(t) - x changes
    sign between the midpoints to its two neighbours (x(t) increases on
    [0, 1]).  The sign at a midpoint m is read from a double-double evaluation
@@ -33,9 +33,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .backend import NUMPY
-from .bezier_kernel import bezier_x, candidate_tangents, certify, newton_step, settle_exactly
-from .solver import solve_hermite
+from .bezier_kernel import bezier_x, bracketed_start, certify, newton_step, settle_exactly
 from .validation import real_arrays
 
 __all__ = ["CubicBezier"]
@@ -84,7 +82,12 @@ class CubicBezier:
                 raise ValueError(f"{name} must be finite; got {name} = {float(a[~np.isfinite(a)].flat[0])!r}")
         _check_unit("p1x", arrays[0])
         _check_unit("p2x", arrays[2])
-        self.p1x, self.p1y, self.p2x, self.p2y = arrays
+        self._points = arrays       # read-only views, checked once
+
+    p1x = property(lambda self: self._points[0], doc="The first control point's x, in [0, 1].")
+    p1y = property(lambda self: self._points[1], doc="The first control point's y.")
+    p2x = property(lambda self: self._points[2], doc="The second control point's x, in [0, 1].")
+    p2y = property(lambda self: self._points[3], doc="The second control point's y.")
 
     def __repr__(self):
         def show(a):
@@ -134,9 +137,7 @@ class CubicBezier:
             raise ValueError(f"backend must be 'numpy' or 'jax', got {backend!r}")
         p1x, p2x, xa = self._inputs(x)
         with np.errstate(all="ignore"):
-            m1, m2 = candidate_tangents(p1x, p2x)
-            start = solve_hermite(NUMPY, np.zeros_like(xa), np.ones_like(xa), m1, m2, xa, method="accurate")
-            start = newton_step(np, p1x, p2x, xa, np.clip(start, 0.0, 1.0))
+            start = newton_step(np, p1x, p2x, xa, newton_step(np, p1x, p2x, xa, bracketed_start(np, p1x, p2x, xa)))
             t, settled = certify(np, p1x, p2x, xa, start)
         t = settle_exactly(p1x, p2x, xa, t, settled)
         return float(t) if t.ndim == 0 else t

@@ -14,7 +14,7 @@ import numpy as np
 
 from . import doubledouble as ddm
 
-__all__ = ["bezier_x", "candidate_tangents", "newton_step", "certify", "exact_parameter",
+__all__ = ["bezier_x", "bezier_slope", "BRACKET_STEPS", "bracketed_start", "newton_step", "certify", "exact_parameter",
            "settle_exactly", "CERTIFY_STEPS"]
 
 #: Ulp moves the vectorised certificate makes before handing an element to
@@ -33,9 +33,10 @@ def bezier_x(p1x, p2x, t):
     return 3.0 * t * u * (p1x * u + p2x * t) + t * t * t
 
 
-def candidate_tangents(p1x, p2x):
-    """The end tangents (3 p1x, 3 (1 - p2x)) rounded to doubles, for the candidate."""
-    return 3.0 * p1x, 3.0 * (1.0 - p2x)
+def bezier_slope(p1x, p2x, t):
+    """x'(t) in double."""
+    u = 1.0 - t
+    return 3.0 * (p1x * u * (u - 2.0 * t) + p2x * t * (2.0 * u - t)) + 3.0 * t * t
 
 
 def _residual(xp, p1x, p2x, x, a, b, opaque=None):
@@ -61,12 +62,33 @@ def _midpoint_sign(xp, p1x, p2x, x, a, b, opaque=None):
     return xp.where(f > bound, 1, xp.where(f < -bound, -1, 0))
 
 
+#: Bisection steps of :func:`bracketed_start`: geometric midpoints while the
+#: bracket spans more than a factor 4 (about 10 from [2^-1000, 1]), then
+#: halvings down to about 2^-30 of t.
+BRACKET_STEPS = 44
+_LOWEST_START = 2.0 ** -1000
+
+
+def bracketed_start(xp, p1x, p2x, x, steps=BRACKET_STEPS):
+    """A start for Newton's method, for any control points: bisection of
+    x(t) <= x on [2^-1000, 1] in double (roots below 2^-1000 are left to
+    the exact path), to about 2^-30 relative, where one double-double
+    Newton step is within an ulp or so.  No division, no branch."""
+    lo = 0.0 * x + _LOWEST_START
+    hi = 0.0 * x + 1.0
+    for _ in range(steps):
+        mid = xp.where(hi > 4.0 * lo, xp.sqrt(lo) * xp.sqrt(hi), 0.5 * (lo + hi))
+        below = bezier_x(p1x, p2x, mid) <= x
+        lo = xp.where(below, mid, lo)
+        hi = xp.where(below, hi, mid)
+    return xp.where(x == 0.0, 0.0, 0.5 * (lo + hi))
+
+
 def newton_step(xp, p1x, p2x, x, t):
     """One Newton step on the double-double residual: the fast candidate (a
     few ulps off where x'(t) is small) to within about an ulp."""
     f, _ = _residual(xp, p1x, p2x, x, t, t)
-    u = 1.0 - t
-    slope = 3.0 * (p1x * u * (u - 2.0 * t) + p2x * t * (2.0 * u - t)) + 3.0 * t * t
+    slope = bezier_slope(p1x, p2x, t)
     step = xp.where(slope > 0, f / xp.where(slope > 0, slope, 1.0), 0.0)
     return xp.clip(t - step, 0.0, 1.0)
 
@@ -110,20 +132,34 @@ def _f_exact(P1, P2, X, m):
     return 3 * m * u * (P1 * u + P2 * m) + m * m * m - X
 
 
-def exact_parameter(p1x, p2x, x):
+def exact_parameter(p1x, p2x, x, start=None):
     """The correctly rounded root of x(t) = x for Python floats, exactly
-    (bisection on the doubles of [0, 1]; ties to even).  Slow: the fallback."""
-    if x != x:
+    (bisection on the doubles of [0, 1], ties to even; NaN for NaN input).
+
+    ``start``, a nearby double (the certificate's candidate), narrows the
+    bisection to 16 ulps around it where the exact signs confirm that
+    bracket.  Slow (rational arithmetic): the fallback."""
+    if x != x or p1x != p1x or p2x != p2x:
         return float("nan")
+    # compared as fractions: the host thread of a JAX callback may read subnormals as 0
     P1, P2, X = _fraction(p1x), _fraction(p2x), _fraction(x)
     if X >= 1:
         return 1.0
     if X <= 0:
         return 0.0
+
+    def at(bits):
+        return _f_exact(P1, P2, X, _fraction(_double(bits)))
+
     lo, hi = 0, _ONE_BITS           # x(lo) - x <= 0 < x(hi) - x, on the doubles' bit patterns
+    if start is not None and start == start and 0.0 <= start <= 1.0:
+        b = int(np.float64(start).view(np.uint64))
+        a, c = max(b - 8, 0), min(b + 8, _ONE_BITS)
+        if at(a) <= 0 < at(c):
+            lo, hi = a, c
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if _f_exact(P1, P2, X, _fraction(_double(mid))) <= 0:
+        if at(mid) <= 0:
             lo = mid
         else:
             hi = mid
@@ -144,5 +180,5 @@ def settle_exactly(p1x, p2x, x, t, settled):
     p1x, p2x, x = (np.broadcast_to(a, t.shape).reshape(-1) for a in (p1x, p2x, x))
     todo = ~np.asarray(settled).reshape(-1) & ~np.isnan(x)
     for i in np.flatnonzero(todo):
-        flat[i] = exact_parameter(float(p1x[i]), float(p2x[i]), float(x[i]))
+        flat[i] = exact_parameter(float(p1x[i]), float(p2x[i]), float(x[i]), start=float(flat[i]))
     return t

@@ -74,7 +74,7 @@ from . import paper as _paper  # noqa: E402
 from .backend import NUMPY  # noqa: E402
 from .fusible import reciprocal as _fusible_reciprocal  # noqa: E402
 from .hermite import hermite, hermite_derivative  # noqa: E402
-from .solver import DEFAULT_METHOD, check_method, solve, solve_hermite  # noqa: E402
+from .solver import DEFAULT_METHOD, check_method, check_monotone_tangents, solve, solve_hermite  # noqa: E402
 from .piecewise import InverseTables, curve_inverse  # noqa: E402
 from .validation import real_array  # noqa: E402
 
@@ -451,9 +451,15 @@ def _inverse_hermite_jit(x1, x2, m1, m2, y, method):
 
 
 def inverse_hermite(x1, x2, m1, m2, y, *, method=DEFAULT_METHOD):
-    """Inverse of monotone Hermite segments from their end values and tangents."""
+    """:func:`pchip.inverse_hermite` in JAX (the same doubles with ``"accurate"``).
+
+    The tangents are checked as NumPy checks them where they are concrete;
+    inside a user's jit they cannot be, and a non-monotone segment gives a
+    meaningless t."""
     check_method(method)
     args = _float64_broadcast(("x1", "x2", "m1", "m2", "y"), (x1, x2, m1, m2, y))
+    if not any(isinstance(a, jax.core.Tracer) for a in args[:4]):
+        check_monotone_tangents(*(np.asarray(a) for a in args[:4]))
     return _inverse_hermite_jit(*args, method=method)
 
 
@@ -519,10 +525,8 @@ def _settle_bezier_on_host(p1x, p2x, x, t, settled):
 def bezier_parameter_kernel(p1x, p2x, x):
     """The certified CSS timing-function inverse (:mod:`pchip.bezier`), traced in
     JAX; differentiable: dt = (dx - dx/dp1x dp1x - dx/dp2x dp2x) / x'(t)."""
-    m1, m2 = _bezier.candidate_tangents(p1x, p2x)
-    zero = jnp.zeros_like(x)
-    start = hermite_inverse_kernel(zero, zero + 1.0, m1, m2, x, "accurate")
-    start = _bezier.newton_step(jnp, p1x, p2x, x, jnp.clip(start, 0.0, 1.0))
+    start = _bezier.bracketed_start(jnp, p1x, p2x, x)
+    start = _bezier.newton_step(jnp, p1x, p2x, x, _bezier.newton_step(jnp, p1x, p2x, x, start))
     t, settled = _bezier.certify(jnp, p1x, p2x, x, start, opaque=lax.optimization_barrier)
     # XLA reads a subnormal x as 0 (whose root 0 certify accepts): settle those on the host
     settled = settled & ~((_bits(x) != 0) & (_bits(x) < _bits(jnp.float64(2.0 ** -960))))
@@ -535,8 +539,7 @@ def _bezier_parameter_jvp(primals, tangents):
     t = bezier_parameter_kernel(p1x, p2x, x)
     dp1x, dp2x, dx = tangents
     _, dcurve = jax.jvp(lambda a, b: _bezier.bezier_x(a, b, t), (p1x, p2x), (dp1x, dp2x))
-    slope = jax.grad(lambda s: _bezier.bezier_x(p1x, p2x, s))
-    slope = jnp.vectorize(slope)(t)
+    slope = _bezier.bezier_slope(p1x, p2x, t)
     safe = jnp.where(slope > 0, slope, 1.0)
     return t, jnp.where(slope > 0, (dx - dcurve) / safe, 0.0)
 
@@ -554,14 +557,15 @@ def bezier_parameter(p1x, p2x, x) -> jax.Array:
     p1x, p2x : float, array_like or jax.Array
         The control points' x coordinates, in [0, 1].
     x : float, array_like or jax.Array
-        Input progress, in [0, 1] (checked when concrete; inside a user's
-        jit, values outside give t clamped to [0, 1]).
+        Input progress, in [0, 1].  Arguments are checked when concrete;
+        inside a user's jit they cannot be, and values outside [0, 1] give
+        meaningless t (NaN control points give NaN).
 
     Returns
     -------
     jax.Array
         t, float64, the same doubles as NumPy's; differentiable (a
-        ``custom_jvp``, implicit function theorem).
+        ``custom_jvp``, implicit function theorem; 0 where x'(t) = 0).
 
     Raises
     ------
@@ -583,7 +587,8 @@ def bezier_parameter(p1x, p2x, x) -> jax.Array:
     for name, a in zip(("p1x", "p2x", "x"), args):
         if not isinstance(a, jax.core.Tracer):
             values = np.asarray(a)
-            bad = ~np.isnan(values) & ((values < 0) | (values > 1))
+            # NaN progress gives NaN; a control point must be a number
+            bad = ((values < 0) | (values > 1)) | (np.isnan(values) if name != "x" else False)
             if np.any(bad):
                 raise ValueError(f"{name} must lie in [0, 1]; got {name} = {float(values[bad].flat[0])!r}")
     return _bezier_parameter_jit(*args)

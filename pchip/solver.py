@@ -62,7 +62,8 @@ from . import exact
 from .backend import NUMPY, SCALAR
 from .validation import real_float, real_arrays
 
-__all__ = ["inverse", "inverse_hermite", "solve", "solve_hermite", "METHODS", "DEFAULT_METHOD"]
+__all__ = ["inverse", "inverse_hermite", "solve", "solve_hermite", "check_method", "check_monotone_tangents",
+           "METHODS", "DEFAULT_METHOD"]
 
 METHODS = ("fast", "accurate")
 #: One default for every inverse of the package (pchip.inverse,
@@ -76,6 +77,8 @@ ACCURATE_ITERATIONS = 3
 #: Hermite segments may have tangent ratios up to 3 (knots), where Halley's
 #: steps start further away: one more keeps the certificate deciding them.
 HERMITE_ACCURATE_ITERATIONS = 4
+#: Further certified Newton steps for the Hermite candidates the first one leaves undecided.
+HERMITE_EXTRA_STEPS = 3
 #: A step this small relative to t counts as converged.
 _CONVERGED = 2.0 ** -48
 #: s below 2^_TINY_S (as mantissa in (1/2, 2) and exponent) is solved by _tiny_root.
@@ -501,20 +504,28 @@ def inverse_hermite(x1: ArrayLike, x2: ArrayLike, m1: ArrayLike, m2: ArrayLike, 
     """
     check_method(method)
     arrays = real_arrays(("x1", "x2", "m1", "m2", "y"), (x1, x2, m1, m2, y))
-    x1a, x2a, m1a, m2a, _ = arrays
+    check_monotone_tangents(*arrays[:4])
     with np.errstate(all="ignore"):
-        d = x2a - x1a
-        for name, m in (("m1", m1a), ("m2", m2a)):
+        t = solve_hermite(NUMPY, *arrays, method=method)
+    return float(t) if t.ndim == 0 else t
+
+
+def check_monotone_tangents(x1, x2, m1, m2):
+    """ValueError unless each tangent has the sign of x2 - x1 (or is 0) and is at
+    most 3 times it (NaN passes: it gives NaN); float64 arrays of one shape."""
+    with np.errstate(all="ignore"):
+        d = x2 - x1
+        for name, m in (("m1", m1), ("m2", m2)):
             ratio = np.where(d != 0, m / np.where(d != 0, d, 1.0), 0.0)
             bad = ~np.isnan(m) & ~np.isnan(d) & ((ratio < 0) | (ratio > 3) | ((d == 0) & (m != 0))
                                                   | ~np.isfinite(m))
             if np.any(bad):
                 i = np.flatnonzero(bad)[0]
+                hint = (f" (3 * (x2 - x1) rounds up here: use math.nextafter({name}, 0))"
+                        if 3 < ratio.flat[i] <= 3 * (1 + 2.0 ** -51) else "")
                 raise ValueError(f"{name} must have the sign of x2 - x1 and at most 3 times it "
                                  f"(a monotone segment); got {name} = {float(m.flat[i])!r} "
-                                 f"for x2 - x1 = {float(d.flat[i])!r}")
-        t = solve_hermite(NUMPY, *arrays, method=method)
-    return float(t) if t.ndim == 0 else t
+                                 f"for x2 - x1 = {float(d.flat[i])!r}{hint}")
 
 
 def solve_hermite(be, x1, x2, m1, m2, y, method=DEFAULT_METHOD):
@@ -546,6 +557,15 @@ def solve_hermite(be, x1, x2, m1, m2, y, method=DEFAULT_METHOD):
     n1, n2, n_m1, n_m2, ny = be.normalise(x1, x2, m1, m2, y)
     zero = 0.0 * n1
     t, decided = _certify(be, t, n1, n2, (n_m1, zero), (n_m2, zero), ny)
+    # Near t^3 (ratios 0 and 3) Halley converges linearly and the candidate is
+    # too far for one certified step: more double-double Newton steps, each
+    # proven on its own, before the exact fallback.
+    for _ in range(HERMITE_EXTRA_STEPS):
+        if not be.some(be.logical_not(decided) & be.logical_not(fixed)):
+            break
+        t_next, decided_next = _certify(be, t, n1, n2, (n_m1, zero), (n_m2, zero), ny)
+        t = be.where(decided, t, t_next)
+        decided = decided | decided_next
     return be.host_fix(_encode(be, t, decided, fixed, value), exact.hermite_roots, (x1, x2, m1, m2, y))
 
 

@@ -143,3 +143,35 @@ def test_inputs_are_checked():
     with jax.enable_x64(True):
         with pytest.raises(ValueError, match="x must lie in"):
             pj.bezier_parameter(0.25, 0.25, 2.0)
+
+
+def test_jax_derivatives_of_arrays_and_refusals():
+    xs = np.array([0.2, 0.5, 0.9])
+    with jax.enable_x64(True):
+        grads = np.asarray(jax.grad(lambda x: pj.bezier_parameter(0.25, 0.25, x).sum())(xs))
+        with pytest.raises(ValueError, match="p1x"):
+            pj.bezier_parameter(float("nan"), 0.25, 0.5)
+    t = CubicBezier(0.25, 0.0, 0.25, 1.0).parameter(xs)
+    slope = 3 * 0.25 * (1 - t) * (1 - 3 * t) + 3 * 0.25 * t * (2 - 3 * t) + 3 * t * t
+    np.testing.assert_allclose(grads, 1 / slope, rtol=1e-12)
+
+
+def test_extreme_shapes_are_certified_without_the_exact_path(monkeypatch):
+    """t^3, 1 - (1 - t)^3, a flat inflection, log-uniform x down to 1e-280: the
+    bracketed start and the certificate decide every element (no exact fallback)."""
+    from pchip import bezier_kernel
+    calls = []
+    monkeypatch.setattr(bezier_kernel, "exact_parameter", lambda *a, **k: calls.append(a) or math.nan)
+    rng = np.random.default_rng(8)
+    x = np.concatenate([rng.random(500), 10.0 ** rng.uniform(-280, 0, 500)])
+    for p1x, p2x in ((0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (1 / 3, 2 / 3)):
+        t = CubicBezier(p1x, 0.0, p2x, 1.0).parameter(x)
+        assert not calls and not np.isnan(t).any()
+        sample = rng.choice(x.size, 40, replace=False)
+        assert all(oracle.is_correctly_rounded_bezier(p1x, p2x, x[i], t[i]) for i in sample)
+
+
+def test_control_points_are_read_only():
+    curve = CubicBezier(0.25, 0.1, 0.25, 1.0)
+    with pytest.raises(AttributeError):
+        curve.p1x = 5.0

@@ -70,3 +70,14 @@ def test_bad_arguments():
         pchip.inverse_hermite(0.0, 1.0, 1.0, 1.0, "0.5")
     with pytest.raises(ValueError, match="method"):
         pchip.inverse_hermite(0.0, 1.0, 1.0, 1.0, 0.5, method="exact")
+
+
+def test_jax_checks_the_tangents_like_numpy_and_the_message_helps_with_3d():
+    import jax
+    import pchip.jax as pj
+    with jax.enable_x64(True):
+        with pytest.raises(ValueError, match="m1 must have the sign"):
+            pj.inverse_hermite(0.0, 1.0, 10.0, 1.0, 0.5)
+    d = 1.5293167975305146                      # fl(3 d) > 3 d
+    with pytest.raises(ValueError, match="nextafter"):
+        pchip.inverse_hermite(0.0, d, 3 * d, 0.0, 0.5)

@@ -75,3 +75,11 @@ def test_report_and_figure_render(small_study, tmp_path):
     fig = figures.solvers_in_use(small_study["portable"])
     figures.save(fig, tmp_path / "study_solvers")
     assert (tmp_path / "study_solvers.png").stat().st_size > 10_000
+
+
+def test_degenerate_input_gives_no_root_not_an_exception():
+    assert solvers.statistics([], [], [])["cases"] == 0
+    rows = np.array([[0.0, 0.2], [0.5, 0.5], [0.5, 0.6], [1.0, 0.9], [0.5, 0.55]])   # x1 == x2, then a proper one
+    solved = solvers.solve_all(rows)
+    assert solved["WebKit/Chromium classic, eps 1e-7"][0] != solved["WebKit/Chromium classic, eps 1e-7"][0]
+    assert solved["accurate (this project)"][0] == 0.5

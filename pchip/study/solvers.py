@@ -164,6 +164,14 @@ def _key_solvers():
     }
 
 
+def _answer(solve, args):
+    """A solver's answer, None (no root) where it raises on a degenerate case."""
+    try:
+        return solve(*args)
+    except (ValueError, ArithmeticError, RuntimeError, np.linalg.LinAlgError):
+        return None
+
+
 def solve_all(rows, progress=False):
     """Every solver's t on ``rows`` (5, n): {name: float array, NaN where it gave no root}.
 
@@ -185,7 +193,7 @@ def solve_all(rows, progress=False):
     with np.errstate(all="ignore"):
         for name in names:
             f = hermite[name]
-            t = [f(*args) for args in zip(x1.tolist(), x2.tolist(), m1.tolist(), m2.tolist(), y.tolist())]
+            t = [_answer(f, args) for args in zip(x1.tolist(), x2.tolist(), m1.tolist(), m2.tolist(), y.tolist())]
             out[name] = np.array([np.nan if v is None else v for v in t], dtype=np.float64)
     out[FLOOR] = np.array([exact.hermite_root(*args) for args in zip(x1, x2, m1, m2, y)])
     out["t*"] = reference.inverse_exact_array(x0, x1, x2, x3, y)
@@ -197,13 +205,14 @@ def solve_all(rows, progress=False):
 def statistics(t, t_exact, t_rounded):
     """One solver's row: error quantiles in ulps of t*, shares, failures (see the module)."""
     t = np.asarray(t, dtype=np.float64)
+    t_exact, t_rounded = np.asarray(t_exact, dtype=object), np.asarray(t_rounded, dtype=np.float64)
     nan = np.isnan(t)
     outside = ~nan & ((t < 0) | (t > 1))
     ok = ~nan & ~outside
-    n = t.size
+    n = max(t.size, 1)            # shares of no case are 0 %
     errors = reference.ulp_errors(t[ok], t_exact[ok]) if ok.any() else np.array([])
     row = {
-        "cases": int(n),
+        "cases": int(t.size),
         # quantiles without interpolation: the errors include inf (t* = 0, t > 0 beyond 2^-1074 * 2^1024)
         "median_ulps": float(np.quantile(errors, 0.5, method="inverted_cdf")) if errors.size else None,
         "q99_ulps": float(np.quantile(errors, 0.99, method="inverted_cdf")) if errors.size else None,
