@@ -68,15 +68,18 @@ mutation: $(STAMP)
 # installs Debian's chromium (apt-get, as root) when it is missing.
 BOOK        := build/book
 BOOK_STAMP  := $(BOOK)/.built
-BOOK_INPUTS := README.md $(wildcard notebooks/*.ipynb results/*.md figures/* book/*.py book/extra/*) \
+BOOK_INPUTS := README.md $(wildcard notebooks/*.ipynb results/*.md results/*.json figures/* book/*.py book/extra/*) \
 	$(shell find pchip -name '*.py' -o -name '*.json' -o -name '*.mplstyle' -o -name '*.cpp')
 CHROMIUM    ?= chromium
 
+# The stamp goes first: a failed build leaves none, so book-check rebuilds.
 book: $(STAMP)
+	rm -f $(BOOK_STAMP)
 	$(BIN)/python book/build.py $(BOOK)
 	touch $(BOOK_STAMP)
 
 $(BOOK_STAMP): $(STAMP) $(BOOK_INPUTS)
+	rm -f $(BOOK_STAMP)
 	$(BIN)/python book/build.py $(BOOK)
 	touch $(BOOK_STAMP)
 

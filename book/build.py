@@ -33,9 +33,22 @@ def build(out=DEFAULT_OUT, quiet=False, source=ROOT, **run_options):
     return subprocess.run(command(out, quiet, source), cwd=source, **run_options)
 
 
+#: What the notebooks read: the results of `make reproduce`.
+REQUIRED_RESULTS = ("results/section3.json", "results/timing.json")
+
+
+def missing_results(source=ROOT):
+    """The results the notebooks read that are not in ``source``."""
+    return [name for name in REQUIRED_RESULTS if not (Path(source) / name).is_file()]
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     out = Path(argv[0]) if argv else DEFAULT_OUT
+    missing = missing_results()
+    if missing:
+        print(f"book: {', '.join(missing)} not found: run `make reproduce` first", file=sys.stderr)
+        return 1
     return build(out).returncode
 
 

@@ -196,3 +196,8 @@ def test_each_figure_is_shown_once(book):
             returned = [o for o in cell.get("outputs", []) if o.output_type == "execute_result"
                         and "image/png" in o.get("data", {})]
             assert not returned, f"{path.name}, cell {i}: a figure is its value and is shown twice"
+
+
+def test_a_missing_result_is_named_before_building(tmp_path):
+    assert build.missing_results(tmp_path) == list(build.REQUIRED_RESULTS)
+    assert build.missing_results(ROOT) == []

@@ -68,7 +68,7 @@ def test_report_and_figure_render(small_study, tmp_path):
     data = {k: v for k, v in small_study.items() if k != "platform"}
     text = report._solvers_section(data, lambda name: f"../figures/{name}")
     assert "## 8." in text and "accurate (this project)" in text and "study_solvers.png" in text
-    assert "Correctly rounded in all 180 cases: accurate (this project)" in text
+    assert "Correctly rounded in all 180 cases: `accurate (this project)`" in text
     machine = report._solvers_machine_section({"rows": small_study["platform"],
                                                 "timing": solvers.timings(20, seed=3)})
     assert "numpy.roots" in machine and "per call, Python" in machine

@@ -396,8 +396,15 @@ _SOLVER_HEADER = ["solver", "median (ulps)", "99th pct (ulps)", "max (ulps)", "c
                   "within 1 ulp", "failures: no root or NaN / outside [0, 1]"]
 
 
+def _ulps(v):
+    """An error in ulps for reading: two decimals below 100, three significant digits above."""
+    if v is None:
+        return "--"
+    return f"{v:.2f}" if v < 100 else f"{v:.3g}".replace("e+", "e")
+
+
 def _solver_rows(rows):
-    return [[name, _fmt(r["median_ulps"], 2), _fmt(r["q99_ulps"], 2), _fmt(r["max_ulps"], 2),
+    return [[name, _ulps(r["median_ulps"]), _ulps(r["q99_ulps"]), _ulps(r["max_ulps"]),
              f"{r['correctly_rounded_pct']:.2f} %", f"{r['within_1_ulp_pct']:.2f} %",
              f"{r['no_root_or_nan']} / {r['outside_unit_interval']} ({r['failures_pct']:.2f} %)"]
             for name, r in rows.items()]
@@ -413,12 +420,12 @@ def _floor_line(floor, rows, by_keys):
     for s in rows:
         split = by_keys.get(s, {}) if by_keys else {}
         normal, sub = split.get("normal keys"), split.get("subnormal keys")
-        text = f"{s}: median / max {_fmt(rows[s][floor]['median_ulps'], 2)} / {_fmt(rows[s][floor]['max_ulps'], 2)} ulps"
+        text = f"{s}: median / max {_ulps(rows[s][floor]['median_ulps'])} / {_ulps(rows[s][floor]['max_ulps'])} ulps"
         if normal is not None and sub is not None:
-            text += (f" (max {_fmt(normal['max_ulps'], 2)} over the {normal['cases']} cases with normal keys, "
-                     f"{_fmt(sub['max_ulps'], 2)} over the {sub['cases']} with a subnormal key)")
+            text += (f" (max {_ulps(normal['max_ulps'])} over the {normal['cases']} cases with normal keys, "
+                     f"{_ulps(sub['max_ulps'])} over the {sub['cases']} with a subnormal key)")
         parts.append(text)
-    return (f"- The floor ({floor}): " + "; ".join(parts) + ". This counts the rounding of the root itself; beyond it, "
+    return ("- The floor row (the exact root of the cubic with the tangents rounded to doubles): " + "; ".join(parts) + ". This counts the rounding of the root itself; beyond it, "
             "rounding the tangents costs little where the keys are normal doubles, and much where a key is "
             "subnormal (a subnormal tangent keeps few significant bits): a solver fed those doubles cannot be "
             "correctly rounded there however exact it is, while `accurate` takes the keys.")
@@ -433,18 +440,24 @@ def _solver_findings(rows, by_keys=None):
     always = [n for n in names if all(rows[s][n]["correctly_rounded_pct"] == 100.0 for s in sets)]
     within = [n for n in names if n not in always
               and all(rows[s][n]["within_1_ulp_pct"] == 100.0 for s in sets)]
-    failing = [f"{n} ({', '.join(f'{rows[s][n][k]} {what} in {s}' for s in sets for k, what in (('no_root_or_nan', 'no root or NaN'), ('outside_unit_interval', 'outside [0, 1]')) if rows[s][n][k])})"
+    failing = [f"`{n}`: " + ", ".join(f"{rows[s][n][k]} {what} in {s}" for s in sets
+                                      for k, what in (("no_root_or_nan", "no root or NaN"),
+                                                      ("outside_unit_interval", "outside [0, 1]"))
+                                      if rows[s][n][k])
                for n in names if any(rows[s][n]["failures_pct"] for s in sets)]
     browsers = [n for n in names if "eps 1e-7" in n]
     lines = [
-        f"- Correctly rounded in all {total} cases: " + (", ".join(always) if always else "no solver") + ".",
+        f"- Correctly rounded in all {total} cases: " + (", ".join(f"`{n}`" for n in always) if always else "no solver") + ".",
         "- Within 1 ulp in every case without being always correctly rounded: "
-        + (", ".join(within) if within else "no other solver") + ".",
+        + (", ".join(f"`{n}`" for n in within) if within else "no other solver") + ".",
+        "- An error of `inf` ulps is one beyond the double range: t* = 0, whose spacing is 2^-1074, and t "
+        f"above 2^-50; an error near 1 / 2^-53 = {2.0 ** 53:.1e} ulps is a t about 1 away from a t* near 1 "
+        "(the wrong end of [0, 1]). Error statistics leave out each solver's failures.",
         "- At the browsers' default tolerance (eps 1e-7) the median error on random inputs is "
-        + ", ".join(f"{_fmt(rows['random'][n]['median_ulps'], 1)} ulps ({n})" for n in browsers)
+        + ", ".join(f"{_ulps(rows['random'][n]['median_ulps'])} ulps (`{n}`)" for n in browsers)
         + f": their test |x(t) - x| < eps is on the residual, which leaves t up to about eps / x'(t) from the "
         f"root: with x'(t) near 1 and t near 1, up to 1e-7 / 2^-53 = {1e-7 / 2.0 ** -53:.1e} ulps; at eps 1e-12 the classic "
-        f"solver's median is {_fmt(rows['random']['WebKit/Chromium classic, eps 1e-12']['median_ulps'], 2)} ulps.",
+        f"solver's median is {_ulps(rows['random']['WebKit/Chromium classic, eps 1e-12']['median_ulps'])} ulps.",
         "- Failures (no root, NaN, or t outside [0, 1]): " + ("; ".join(failing) if failing else "none") + ".",
         _floor_line(floor, rows, by_keys),
     ]
@@ -695,10 +708,11 @@ def _solvers_readme_line(study):
     failing = [n for n in names if any(rows[s][n]["failures_pct"] for s in sets)]
     browser = rows["random"]["Chromium gfx::CubicBezier, eps 1e-7"]
     return (f"* **The solvers in use** ({study['cases_per_set']} cases in each of {len(sets)} sets, report section 8): "
-            "correctly rounded in every case: " + (", ".join(exact) or "none") + "; Chromium's "
-            f"`gfx::CubicBezier` at its default tolerance has a median error of {_fmt(browser['median_ulps'], 1)} "
-            "ulps on random inputs; " + (", ".join(failing) if failing else "none")
-            + " sometimes return no root or a root outside [0, 1].")
+            "correctly rounded in every case: " + (", ".join(f"`{n}`" for n in exact) or "none") + "; Chromium's "
+            f"`gfx::CubicBezier` at its default tolerance has a median error of {_ulps(browser['median_ulps'])} "
+            "ulps on random inputs; " + (", ".join(f"`{n}`" for n in failing) if failing else "no solver")
+            + (" sometimes returns" if len(failing) == 1 else " sometimes return")
+            + " no root or a root outside [0, 1].")
 
 
 def replace_block(text, name, body, source="the text"):
