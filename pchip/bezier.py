@@ -22,8 +22,9 @@ the curve with the given doubles: 3 p1x and 1 - p2x are never rounded.  How:
    so the error is below 2^-96 of their sum, plus 2^-1000 for underflow), and
    the candidate moves one ulp while a sign says the root is farther;
 3. where a sign is too close to call (a tie, a flat point of inflection, a
-   root below about 1e-300), it is decided with exact rational arithmetic
-   (``fractions.Fraction``), and the root found by bisection on the doubles.
+   root below about 1e-300), it is decided with exact integer arithmetic
+   (:func:`pchip.exact.bezier_root`: galloping from the candidate and
+   bisection on the doubles).
 
 The certificate (:mod:`pchip.bezier_kernel`) is written once for any array
 namespace: NumPy here, ``jax.numpy`` in :func:`pchip.jax.bezier_parameter`.
@@ -33,16 +34,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .bezier_kernel import bezier_x, bracketed_start, certify, newton_step, settle_exactly
+from .bezier_kernel import bezier_x, bracketed_start, certify, check_unit, newton_step, settle_exactly
 from .validation import real_arrays
 
 __all__ = ["CubicBezier"]
-
-
-def _check_unit(name, values):
-    bad = ~np.isnan(values) & ((values < 0) | (values > 1))
-    if np.any(bad):
-        raise ValueError(f"{name} must lie in [0, 1]; got {name} = {float(values[bad].flat[0])!r}")
 
 
 class CubicBezier:
@@ -80,8 +75,8 @@ class CubicBezier:
         for name, a in zip(names, arrays):
             if not np.all(np.isfinite(a)):
                 raise ValueError(f"{name} must be finite; got {name} = {float(a[~np.isfinite(a)].flat[0])!r}")
-        _check_unit("p1x", arrays[0])
-        _check_unit("p2x", arrays[2])
+        check_unit("p1x", arrays[0])
+        check_unit("p2x", arrays[2])
         self._points = arrays       # read-only views, checked once
 
     p1x = property(lambda self: self._points[0], doc="The first control point's x, in [0, 1].")
@@ -97,7 +92,7 @@ class CubicBezier:
 
     def _inputs(self, x):
         p1x, p2x, xa = real_arrays(("p1x", "p2x", "x"), (self.p1x, self.p2x, x))
-        _check_unit("x", xa)
+        check_unit("x", xa)
         return p1x, p2x, xa
 
     def parameter(self, x: ArrayLike, *, backend: str = "numpy") -> float | np.ndarray:

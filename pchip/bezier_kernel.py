@@ -4,17 +4,16 @@ The kernel of :class:`pchip.CubicBezier` (see :mod:`pchip.bezier` for the
 method): the candidate's Newton step and the midpoint certificate run on
 NumPy arrays here and on ``jax.numpy`` arrays in
 :func:`pchip.jax.bezier_parameter`; :func:`exact_parameter` settles the rest
-with rational arithmetic.
+with integer arithmetic (:mod:`pchip.exact`).
 """
 from __future__ import annotations
-
-from fractions import Fraction
 
 import numpy as np
 
 from . import doubledouble as ddm
+from . import exact
 
-__all__ = ["bezier_x", "bezier_slope", "BRACKET_STEPS", "bracketed_start", "newton_step", "certify", "exact_parameter",
+__all__ = ["check_unit", "bezier_x", "bezier_slope", "BRACKET_STEPS", "bracketed_start", "newton_step", "certify", "exact_parameter",
            "settle_exactly", "CERTIFY_STEPS"]
 
 #: Ulp moves the vectorised certificate makes before handing an element to
@@ -24,7 +23,14 @@ CERTIFY_STEPS = 4
 _RELATIVE = 2.0 ** -96
 _ABSOLUTE = 2.0 ** -1000
 _SMALLEST_CERTIFIED = 2.0 ** -960
-_ONE_BITS = 0x3FF0000000000000
+
+
+def check_unit(name, values, allow_nan=True):
+    """ValueError naming ``name`` unless every value lies in [0, 1] (or is NaN, where allowed)."""
+    values = np.asarray(values)
+    bad = (values < 0) | (values > 1) | (False if allow_nan else np.isnan(values))
+    if np.any(bad):
+        raise ValueError(f"{name} must lie in [0, 1]; got {name} = {float(values[bad].flat[0])!r}")
 
 
 def bezier_x(p1x, p2x, t):
@@ -116,61 +122,9 @@ def certify(xp, p1x, p2x, x, t, steps=CERTIFY_STEPS, opaque=None):
     return t, settled
 
 
-def _fraction(v):
-    """The exact value of double ``v``, read from its bits with integer operations
-    only (on a JAX callback's thread, floating-point ops read subnormals as 0)."""
-    bits = int(np.float64(v).view(np.uint64))
-    exponent, mantissa = (bits >> 52) & 0x7FF, bits & ((1 << 52) - 1)
-    if exponent:
-        mantissa |= 1 << 52
-    value = Fraction(mantissa, 1 << 1074) * (1 << max(exponent - 1, 0))
-    return -value if bits >> 63 else value
-
-
-def _f_exact(P1, P2, X, m):
-    u = 1 - m
-    return 3 * m * u * (P1 * u + P2 * m) + m * m * m - X
-
-
-def exact_parameter(p1x, p2x, x, start=None):
-    """The correctly rounded root of x(t) = x for Python floats, exactly
-    (bisection on the doubles of [0, 1], ties to even; NaN for NaN input).
-
-    ``start``, a nearby double (the certificate's candidate), narrows the
-    bisection to 16 ulps around it where the exact signs confirm that
-    bracket.  Slow (rational arithmetic): the fallback."""
-    if x != x or p1x != p1x or p2x != p2x:
-        return float("nan")
-    # compared as fractions: the host thread of a JAX callback may read subnormals as 0
-    P1, P2, X = _fraction(p1x), _fraction(p2x), _fraction(x)
-    if X >= 1:
-        return 1.0
-    if X <= 0:
-        return 0.0
-
-    def at(bits):
-        return _f_exact(P1, P2, X, _fraction(_double(bits)))
-
-    lo, hi = 0, _ONE_BITS           # x(lo) - x <= 0 < x(hi) - x, on the doubles' bit patterns
-    if start is not None and start == start and 0.0 <= start <= 1.0:
-        b = int(np.float64(start).view(np.uint64))
-        a, c = max(b - 8, 0), min(b + 8, _ONE_BITS)
-        if at(a) <= 0 < at(c):
-            lo, hi = a, c
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if at(mid) <= 0:
-            lo = mid
-        else:
-            hi = mid
-    at_mid = _f_exact(P1, P2, X, (_fraction(_double(lo)) + _fraction(_double(hi))) / 2)
-    if at_mid == 0:
-        return _double(lo if lo % 2 == 0 else hi)
-    return _double(hi if at_mid < 0 else lo)
-
-
-def _double(bits):
-    return float(np.uint64(bits).view(np.float64))
+#: The exact fallback: :func:`pchip.exact.bezier_root` (integer arithmetic on
+#: the doubles' bits, so also right on a JAX callback's flush-to-zero thread).
+exact_parameter = exact.bezier_root
 
 
 def settle_exactly(p1x, p2x, x, t, settled):

@@ -25,7 +25,7 @@ import struct
 
 import numpy as np
 
-__all__ = ["pchip_root", "hermite_root", "pchip_roots", "hermite_roots"]
+__all__ = ["pchip_root", "hermite_root", "bezier_root", "pchip_roots", "hermite_roots"]
 
 _UNIT = 1074            # values in units of 2^-1074
 _L = 1076               # t in units of 2^-1076 (midpoints of subnormals included)
@@ -212,6 +212,26 @@ def hermite_root(x1, x2, m1, m2, y, start=None):
     D1 = X2 - X1
     cubic = _Cubic(X1 - Y, M1, 3 * D1 - 2 * M1 - M2, M1 + M2 - 2 * D1)
     return cubic.root(start)
+
+
+def bezier_root(p1x, p2x, x, start=None):
+    """The correctly rounded root of the CSS timing function x(t) = x.
+
+    x(t) = 3 (1 - t)^2 t p1x + 3 (1 - t) t^2 p2x + t^3 with the given doubles
+    (p1x, p2x in [0, 1], so x(t) increases): in power form
+    x(t) - x = -x + 3 p1x t + (3 p2x - 6 p1x) t^2 + (3 p1x - 3 p2x + 1) t^3.
+    NaN gives NaN; x <= 0 gives 0 and x >= 1 gives 1.
+    """
+    p1x, p2x, x = (float(v) for v in (p1x, p2x, x))
+    if any(_kind(v) == "nan" for v in (p1x, p2x, x)):
+        return math.nan
+    X, one = _units(x), 1 << _UNIT
+    if X <= 0:
+        return 0.0
+    if X >= one:
+        return 1.0
+    P1, P2 = _units(p1x), _units(p2x)
+    return _Cubic(-X, 3 * P1, 3 * P2 - 6 * P1, 3 * P1 - 3 * P2 + one).root(start)
 
 
 def _vectorised(root):

@@ -147,6 +147,20 @@ def _ordered(v):
     return jnp.where(bits < 0, -(bits & _SIGN_OFF), bits)
 
 
+def _on_host_float64(on_host, shape, operands):
+    """``on_host(*operands)`` (NumPy in, a float64 array of ``shape`` out) through
+    ``jax.pure_callback``.  The result crosses as 32-bit words: under a scoped
+    jax.enable_x64 the callback's thread runs with 64-bit mode off and would
+    narrow a float64 result to float32."""
+    def words(*arrays):
+        t = np.asarray(on_host(*arrays), dtype=np.float64)
+        return np.ascontiguousarray(t).view(np.uint32).reshape(t.shape + (2,))   # (0-d: 1-d first)
+
+    out = jax.pure_callback(words, jax.ShapeDtypeStruct(tuple(shape) + (2,), jnp.uint32), *operands,
+                            vmap_method="broadcast_all")
+    return lax.bitcast_convert_type(out, jnp.float64)
+
+
 class JaxBackend:
     """The solver's primitives in JAX (see :mod:`pchip.backend`), for XLA:CPU's sake:
 
@@ -263,20 +277,10 @@ class JaxBackend:
         bits with integer operations only, and only copies are made here.
         """
         def on_host(encoded, *args):
-            t = np.array(NUMPY.host_fix(np.asarray(encoded), fix, [np.asarray(a) for a in args]),
-                         dtype=np.float64)
-            # Handed back as 32-bit words: under a scoped jax.enable_x64 the
-            # callback's thread runs with 64-bit mode off and would narrow a
-            # float64 result to float32.
-            return np.ascontiguousarray(t).view(np.uint32).reshape(t.shape + (2,))
+            return NUMPY.host_fix(np.asarray(encoded), fix, [np.asarray(a) for a in args])
 
-        def settle(operands):
-            words = jax.pure_callback(on_host, jax.ShapeDtypeStruct(encoded.shape + (2,), jnp.uint32),
-                                      *operands, vmap_method="broadcast_all")
-            return lax.bitcast_convert_type(words, jnp.float64)
-
-        return lax.cond(jnp.any(encoded < 0), settle, lambda operands: operands[0],
-                        (encoded,) + tuple(args))
+        return lax.cond(jnp.any(encoded < 0), functools.partial(_on_host_float64, on_host, encoded.shape),
+                        lambda operands: operands[0], (encoded,) + tuple(args))
 
 
 BACKEND = JaxBackend()
@@ -508,17 +512,12 @@ def spline_inverse(tables, y, method="accurate", log=False, uniform=True, decrea
 
 def _settle_bezier_on_host(p1x, p2x, x, t, settled):
     """Settle the certificate's undecided elements exactly, on the host (see host_fix)."""
-    def on_host(p1x, p2x, x, t, settled):
-        done = _bezier.settle_exactly(*(np.asarray(a) for a in (p1x, p2x, x, t, settled)))
-        return np.ascontiguousarray(done).view(np.uint32).reshape(done.shape + (2,))
-
-    def settle(operands):
-        words = jax.pure_callback(on_host, jax.ShapeDtypeStruct(t.shape + (2,), jnp.uint32),
-                                  *operands, vmap_method="broadcast_all")
-        return lax.bitcast_convert_type(words, jnp.float64)
+    def on_host(*operands):
+        return _bezier.settle_exactly(*(np.asarray(a) for a in operands))
 
     todo = ~settled & ~jnp.isnan(x)
-    return lax.cond(jnp.any(todo), settle, lambda operands: operands[3], (p1x, p2x, x, t, settled))
+    return lax.cond(jnp.any(todo), functools.partial(_on_host_float64, on_host, t.shape),
+                    lambda operands: operands[3], (p1x, p2x, x, t, settled))
 
 
 @jax.custom_jvp
@@ -586,9 +585,6 @@ def bezier_parameter(p1x, p2x, x) -> jax.Array:
     args = _float64_broadcast(("p1x", "p2x", "x"), (p1x, p2x, x))
     for name, a in zip(("p1x", "p2x", "x"), args):
         if not isinstance(a, jax.core.Tracer):
-            values = np.asarray(a)
             # NaN progress gives NaN; a control point must be a number
-            bad = ((values < 0) | (values > 1)) | (np.isnan(values) if name != "x" else False)
-            if np.any(bad):
-                raise ValueError(f"{name} must lie in [0, 1]; got {name} = {float(values[bad].flat[0])!r}")
+            _bezier.check_unit(name, a, allow_nan=name == "x")
     return _bezier_parameter_jit(*args)
