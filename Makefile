@@ -45,18 +45,26 @@ lock:
 	build/lock-venv/bin/python -m pip install --quiet --disable-pip-version-check ".[study,test,book]"
 	build/lock-venv/bin/python -m pip freeze --exclude-editable | grep -v "^pchip" > requirements.lock
 
+# Both platforms in one go: this CPU as it is, then computing as one without
+# AVX-512 (NumPy's dispatch and XLA's instruction set capped at AVX2).
 benchmark: $(STAMP)
-	$(BIN)/python benchmarks/run.py
+	$(BIN)/python benchmarks/run.py --out benchmarks/results/this-cpu.txt
+	NPY_DISABLE_CPU_FEATURES="X86_V4 AVX512_ICL AVX512_SPR" XLA_FLAGS=--xla_cpu_max_isa=AVX2 \
+		$(BIN)/python benchmarks/run.py --out benchmarks/results/without-avx512.txt
 
-# Mutation testing of the solver's certificate, rescaling and Hermite code
-# (slow, about half an hour on 2 cores; the counts are in issue 10's closing note).
-MUTATED := "pchip.solver.x__certify*" "pchip.solver.x__tangent_dd*" "pchip.solver.x__residual_dd*" \
-	"pchip.solver.x__dd_pchip_tangents*" "pchip.solver.x__encode*" "pchip.solver.x_solve_hermite*" \
+# Mutation testing of the certificate, the candidates' rescaling and the Hermite code
+# (slow, about half an hour on 2 cores; the counts are in issue 10's closing note,
+# made when these functions lived in pchip/solver.py and pchip/backend.py).
+# Run with PCHIP_NO_NUMBA=1: mutmut changes the interpreted functions, which the
+# compiled kernel would not see.
+MUTATED := "pchip._core.certificate.x_certify*" "pchip._core.certificate.x_tangent_dd*" \
+	"pchip._core.certificate.x_residual_dd*" "pchip._core.certificate.x_dd_pchip_tangents*" \
+	"pchip._core.certificate.x_encode*" "pchip._core.inversions.x_hermite_encoded*" \
 	"pchip.backend.xǁ_IEEEScalingǁ*" "pchip.backend.xǁScalarBackendǁrescale*" \
 	"pchip.backend.xǁScalarBackendǁnormalise*"
 mutation: $(STAMP)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check "mutmut==3.8.1"
-	PCHIP_TEST_BUDGET=0.05 $(BIN)/mutmut run --max-children 2 $(MUTATED)
+	PCHIP_NO_NUMBA=1 PCHIP_TEST_BUDGET=0.05 $(BIN)/mutmut run --max-children 2 $(MUTATED)
 	$(BIN)/mutmut results
 
 # The book's packages (Sphinx, myst-nb, the theme, MathJax) are pinned in

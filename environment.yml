@@ -8,6 +8,7 @@ dependencies:
   - pip
   - numpy>=2.0,<3
   - mpmath>=1.3,<2
+  - numba>=0.61,<1
   # study extra (includes the jax and symbolic extras)
   - jax>=0.10,<0.11
   - sympy>=1.12,<2

@@ -17,7 +17,7 @@ exact         the solver's exact fallback: the correctly rounded root by integer
 piecewise     the curve inverse kernel: segment search plus the segment's inverse
 spline        keyframe curves: uniform or non-uniform PCHIP, LPCHIP, their inverse
 bezier        CSS cubic-bezier() timing functions, their correctly rounded inverse
-bezier_kernel the certificate behind it, for NumPy and JAX arrays
+_core         the one certified core: candidates, certificate, the numba-compiled kernel
 validation    argument checks (real numbers only)
 doubledouble  error-free transformations for the certified solver
 jax, fusible  the JAX backend (float64: needs JAX's 64-bit mode, changes no JAX setting)

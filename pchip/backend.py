@@ -66,6 +66,16 @@ class NumpyBackend(_IEEEScaling):
     isinf = staticmethod(np.isinf)
     nextafter = staticmethod(np.nextafter)
     logical_not = staticmethod(np.logical_not)
+    log = staticmethod(np.log)
+
+    @staticmethod
+    def searchsorted(sorted_keys, v):
+        return np.searchsorted(sorted_keys, v, side="left")
+
+    @staticmethod
+    def opaque(v):
+        """``v`` hidden from a compiler's constant folding (only XLA needs it)."""
+        return v
 
     @staticmethod
     def divide(a, b):
@@ -186,6 +196,7 @@ class ScalarBackend(_IEEEScaling):
     less = staticmethod(operator.lt)
     less_equal = staticmethod(operator.le)
     equal = staticmethod(operator.eq)
+    opaque = staticmethod(NumpyBackend.opaque)
 
     @staticmethod
     def reciprocal(v):

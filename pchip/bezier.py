@@ -12,32 +12,38 @@ and y(t) likewise.  A browser maps an input progress x to t with x(t) = x
 :meth:`CubicBezier.parameter` returns the double nearest the exact root of
 the curve with the given doubles: 3 p1x and 1 - p2x are never rounded.  How:
 
-1. a candidate t: bisection of x(t) <= x in double (geometric midpoints,
-   then halvings, to about 2^-30 of t), then two Newton steps on the exact
-   curve's residual in double-double, so that it is within about an ulp;
-2. the candidate is the correctly rounded root exactly when x(t) - x changes
-   sign between the midpoints to its two neighbours (x(t) increases on
-   [0, 1]).  The sign at a midpoint m is read from a double-double evaluation
-   of 3 m u (p1x u + p2x m) + m^3 - x, u = 1 - m (every term is non-negative,
-   so the error is below 2^-96 of their sum, plus 2^-1000 for underflow), and
-   the candidate moves one ulp while a sign says the root is farther;
+1. a candidate t: the safeguarded Halley iteration of the Hermite segment
+   with the tangents rounded to doubles (:mod:`pchip._core.candidates`);
+2. a double-double Newton step on the exact curve (3 p1x as an exact pair,
+   3 (1 - p2x) to about 2^-105), and the residual's sign at the midpoints to
+   the two neighbouring doubles, read with the package's one bound: the
+   candidate is the correctly rounded root exactly when the sign changes
+   between them (x(t) increases on [0, 1]); up to three more certified
+   steps where the first is not decided;
 3. where a sign is too close to call (a tie, a flat point of inflection, a
-   root below about 1e-300), it is decided with exact integer arithmetic
+   root below 2^-960), it is decided with exact integer arithmetic
    (:func:`pchip.exact.bezier_root`: galloping from the candidate and
    bisection on the doubles).
 
-The certificate (:mod:`pchip.bezier_kernel`) is written once for any array
-namespace: NumPy here, ``jax.numpy`` in :func:`pchip.jax.bezier_parameter`.
+The same certificate as every inversion of the package
+(:mod:`pchip._core.certificate`): the curve is the Hermite segment
+(0, 1, 3 p1x, 3 (1 - p2x)) with tangents given as double-double pairs;
+compiled with numba for NumPy and Python floats, traced in
+:func:`pchip.jax.bezier_parameter`.
 """
 from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .bezier_kernel import bezier_x, bracketed_start, certify, check_unit, newton_step, settle_exactly
+from ._core import compiled
+from ._core.css import bezier_slope, bezier_x
+from .backend import NUMPY, SCALAR
+from .validation import check_unit
 from .validation import real_arrays
 
-__all__ = ["CubicBezier"]
+__all__ = ["CubicBezier", "bezier_x", "bezier_slope"]
+
 
 
 class CubicBezier:
@@ -131,11 +137,19 @@ class CubicBezier:
         if backend != "numpy":
             raise ValueError(f"backend must be 'numpy' or 'jax', got {backend!r}")
         p1x, p2x, xa = self._inputs(x)
+        if xa.ndim == 0 and p1x.ndim == 0:
+            args = (float(p1x), float(p2x), float(xa))
+            if compiled.AVAILABLE:
+                encoded = compiled.kernels().bezier_scalar(*args, True)
+            else:
+                encoded = compiled.BEZIER.encoded(SCALAR, *args)
+            return SCALAR.host_fix(encoded, compiled.BEZIER.fix, args)
         with np.errstate(all="ignore"):
-            start = newton_step(np, p1x, p2x, xa, newton_step(np, p1x, p2x, xa, bracketed_start(np, p1x, p2x, xa)))
-            t, settled = certify(np, p1x, p2x, xa, start)
-        t = settle_exactly(p1x, p2x, xa, t, settled)
-        return float(t) if t.ndim == 0 else t
+            if compiled.AVAILABLE:
+                encoded = compiled.BEZIER.run((p1x, p2x, xa), True)
+            else:
+                encoded = compiled.BEZIER.encoded(NUMPY, p1x, p2x, xa)
+        return NUMPY.host_fix(encoded, compiled.BEZIER.fix, (p1x, p2x, xa))
 
     def __call__(self, x: ArrayLike) -> float | np.ndarray:
         """y(t) at the parameter t of input progress ``x``: the eased output.

@@ -1,7 +1,7 @@
 """The solver's exact fallback: the correctly rounded root, by integer arithmetic.
 
 The certified solver (:mod:`pchip.solver`) decides almost every inversion in
-double-double; the few it cannot decide (the exact root within about 2^-92
+double-double; the few it cannot decide (the exact root within about 2^-93
 of a rounding boundary, or magnitudes beyond what double-double represents:
 t below 2^-960, a far neighbour's scaled value underflowing, ...) come here.
 
@@ -25,7 +25,7 @@ import struct
 
 import numpy as np
 
-__all__ = ["pchip_root", "hermite_root", "bezier_root", "pchip_roots", "hermite_roots"]
+__all__ = ["pchip_root", "hermite_root", "bezier_root", "pchip_roots", "hermite_roots", "bezier_roots"]
 
 _UNIT = 1074            # values in units of 2^-1074
 _L = 1076               # t in units of 2^-1076 (midpoints of subnormals included)
@@ -235,13 +235,12 @@ def bezier_root(p1x, p2x, x, start=None):
 
 
 def _vectorised(root):
-    def roots(a, b, c, d, y, start):
-        return np.array([root(*row) for row in zip(a.tolist(), b.tolist(), c.tolist(),
-                                                    d.tolist(), y.tolist(), start.tolist())],
-                        dtype=np.float64)
+    def roots(*arrays):
+        return np.array([root(*row) for row in zip(*(a.tolist() for a in arrays))], dtype=np.float64)
     roots.__doc__ = f"{root.__name__} over 1-d arrays (the last one: the solver's candidates)."
     return roots
 
 
 pchip_roots = _vectorised(pchip_root)
 hermite_roots = _vectorised(hermite_root)
+bezier_roots = _vectorised(bezier_root)

@@ -69,18 +69,20 @@ import jax.numpy as jnp
 import numpy as np
 from jax import lax
 
-from . import bezier_kernel as _bezier  # noqa: E402
+from . import exact as _exact  # noqa: E402
+from ._core.inversions import bezier_encoded  # noqa: E402
+from ._core.css import bezier_slope, bezier_x  # noqa: E402
 from . import paper as _paper  # noqa: E402
 from .backend import NUMPY  # noqa: E402
 from .fusible import reciprocal as _fusible_reciprocal  # noqa: E402
 from .hermite import hermite, hermite_derivative  # noqa: E402
 from .solver import DEFAULT_METHOD, check_method, check_monotone_tangents, solve, solve_hermite  # noqa: E402
 from .piecewise import InverseTables, curve_inverse  # noqa: E402
-from .validation import real_array  # noqa: E402
+from .validation import check_unit, real_array  # noqa: E402
 
 __all__ = ["X64_HELP", "require_x64", "JaxBackend", "BACKEND", "COMPILER_OPTIONS", "pchip_value", "inverse_kernel", "inverse",
            "hermite_inverse_kernel", "inverse_hermite", "real_jax_array", "paper_poly3",
-           "paper_poly3_code", "paper_newton", "spline_inverse", "bezier_parameter_kernel",
+           "paper_poly3_code", "paper_newton", "spline_inverse", "device_tables", "bezier_parameter_kernel",
            "bezier_parameter"]
 
 X64_HELP = ("pchip.jax computes in float64, but JAX's 64-bit mode is off: call "
@@ -190,6 +192,13 @@ class JaxBackend:
     logical_not = staticmethod(jnp.logical_not)
     exponent_where = staticmethod(jnp.where)
     reciprocal_fused = staticmethod(_fusible_reciprocal)
+    log = staticmethod(jnp.log)
+    #: XLA folds (1 + v) - 1 to v, which would cancel TwoSum's error term.
+    opaque = staticmethod(lax.optimization_barrier)
+
+    @staticmethod
+    def searchsorted(sorted_keys, v):
+        return jnp.searchsorted(sorted_keys, v, side="left")
 
     @staticmethod
     def divide(a, b):
@@ -328,8 +337,16 @@ def _implicit_dt(x1, x2, m1, m2, y, t, dy, dP):
     """dt = (dy - dP) / P'(t) from P(t) = y (implicit function theorem); 0 where
     y is clamped (outside the segment) or x1 == x2."""
     slope = hermite_derivative(x1, x2, m1, m2, t)
-    inside = (y > jnp.minimum(x1, x2)) & (y < jnp.maximum(x1, x2))
-    return jnp.where(inside, (dy - dP) / jnp.where(inside, slope, 1.0), 0.0)
+    # Ordered from the bits: XLA reads a subnormal y as 0, which is not inside (0, x2).
+    up = BACKEND.less(x1, x2)
+    lo, hi = jnp.where(up, x1, x2), jnp.where(up, x2, x1)
+    inside = BACKEND.less(lo, y) & BACKEND.less(y, hi)
+    # One factor on (dy - dP), so that reverse mode carries it too: 1 / P'(t)
+    # inside, 0 where clamped, NaN where y or t is NaN (a NaN branch of a
+    # `where` on the tangents would not be linear, and grad would drop it).
+    factor = jnp.where(inside, 1.0 / jnp.where(inside, slope, 1.0), 0.0)
+    factor = jnp.where(jnp.isnan(y) | jnp.isnan(t), jnp.nan, factor)
+    return (dy - dP) * factor
 
 
 #: XLA:CPU vectorises 4 doubles wide by default; the solver is one long fused
@@ -501,6 +518,13 @@ def paper_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=_paper.NEWTON_MAX_ITER)
     return jnp.clip(t, 0.0, 1.0)
 
 
+def device_tables(tables):
+    """The :class:`~pchip.piecewise.InverseTables` as float64 JAX arrays on the default
+    device (:meth:`pchip.Spline.inverse` keeps them between calls)."""
+    require_x64()
+    return InverseTables(*(jax.device_put(jnp.asarray(a)) for a in tables))
+
+
 @_jit_outermost(("method", "log", "uniform", "decreasing"))
 def spline_inverse(tables, y, method="accurate", log=False, uniform=True, decreasing=False):
     """:meth:`pchip.Spline.inverse` in JAX (``backend="jax"``)."""
@@ -510,26 +534,13 @@ def spline_inverse(tables, y, method="accurate", log=False, uniform=True, decrea
                          uniform=uniform, decreasing=decreasing, hermite_solver=_hermite_solver)
 
 
-def _settle_bezier_on_host(p1x, p2x, x, t, settled):
-    """Settle the certificate's undecided elements exactly, on the host (see host_fix)."""
-    def on_host(*operands):
-        return _bezier.settle_exactly(*(np.asarray(a) for a in operands))
-
-    todo = ~settled & ~jnp.isnan(x)
-    return lax.cond(jnp.any(todo), functools.partial(_on_host_float64, on_host, t.shape),
-                    lambda operands: operands[3], (p1x, p2x, x, t, settled))
-
-
 @jax.custom_jvp
 def bezier_parameter_kernel(p1x, p2x, x):
-    """The certified CSS timing-function inverse (:mod:`pchip.bezier`), traced in
-    JAX; differentiable: dt = (dx - dx/dp1x dp1x - dx/dp2x dp2x) / x'(t)."""
-    start = _bezier.bracketed_start(jnp, p1x, p2x, x)
-    start = _bezier.newton_step(jnp, p1x, p2x, x, _bezier.newton_step(jnp, p1x, p2x, x, start))
-    t, settled = _bezier.certify(jnp, p1x, p2x, x, start, opaque=lax.optimization_barrier)
-    # XLA reads a subnormal x as 0 (whose root 0 certify accepts): settle those on the host
-    settled = settled & ~((_bits(x) != 0) & (_bits(x) < _bits(jnp.float64(2.0 ** -960))))
-    return _settle_bezier_on_host(p1x, p2x, x, t, settled)
+    """The certified CSS timing-function inverse (:mod:`pchip.bezier`: the one
+    certificate of :mod:`pchip._core`), traced in JAX; differentiable:
+    dt = (dx - dx/dp1x dp1x - dx/dp2x dp2x) / x'(t)."""
+    encoded = bezier_encoded(BACKEND, p1x, p2x, x, True)
+    return BACKEND.host_fix(encoded, _exact.bezier_roots, (p1x, p2x, x))
 
 
 @bezier_parameter_kernel.defjvp
@@ -537,8 +548,8 @@ def _bezier_parameter_jvp(primals, tangents):
     p1x, p2x, x = primals
     t = bezier_parameter_kernel(p1x, p2x, x)
     dp1x, dp2x, dx = tangents
-    _, dcurve = jax.jvp(lambda a, b: _bezier.bezier_x(a, b, t), (p1x, p2x), (dp1x, dp2x))
-    slope = _bezier.bezier_slope(p1x, p2x, t)
+    _, dcurve = jax.jvp(lambda a, b: bezier_x(a, b, t), (p1x, p2x), (dp1x, dp2x))
+    slope = bezier_slope(p1x, p2x, t)
     safe = jnp.where(slope > 0, slope, 1.0)
     return t, jnp.where(slope > 0, (dx - dcurve) / safe, 0.0)
 
@@ -586,5 +597,5 @@ def bezier_parameter(p1x, p2x, x) -> jax.Array:
     for name, a in zip(("p1x", "p2x", "x"), args):
         if not isinstance(a, jax.core.Tracer):
             # NaN progress gives NaN; a control point must be a number
-            _bezier.check_unit(name, a, allow_nan=name == "x")
+            check_unit(name, a, allow_nan=name == "x")
     return _bezier_parameter_jit(*args)

@@ -11,11 +11,11 @@ described in :mod:`pchip.spline`.
 """
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
-from .solver import solve_hermite
 
-__all__ = ["InverseTables", "locate", "curve_parameter", "curve_inverse"]
+__all__ = ["InverseTables", "segment_of", "clamp_to_range", "locate", "curve_parameter", "curve_inverse"]
 
 
 class InverseTables(NamedTuple):
@@ -33,43 +33,56 @@ class InverseTables(NamedTuple):
     steps: object
 
 
-def locate(be, tables, y, *, method, log, decreasing, hermite_solver=solve_hermite):
+def segment_of(be, tables, y, log, decreasing):
+    """(k, w, target): the segment whose keys bracket y, the value to invert on it
+    (log y for LPCHIP; y <= 0 lies below every positive key: -inf), and the
+    search's oriented target."""
+    w = be.where(y > 0, be.log(be.where(y > 0, y, 1.0)), -math.inf) if log else y
+    w = be.where(be.isnan(y), math.nan, w)
+    target = -w if decreasing else w
+    k = be.clip(be.searchsorted(tables.search, target) - 1, 0, tables.keys.shape[0] - 2)
+    return k, w, target
+
+
+def clamp_to_range(be, tables, k, t, w, target):
+    """(k, t) with the clamping rule applied to the segment's t (see :func:`locate`)."""
+    keys, search = tables.keys, tables.search
+    # Keep the first u of a plateau that spans the target.
+    t = be.where(keys[k] == keys[k + 1], 0.0, t)
+    # The clamping rule, also where an end segment is a plateau: beyond the
+    # range, the end knots (k and t chosen so that u is that knot exactly).
+    below, above = target < search[0], target > search[-1]
+    k = be.where(below, 0, be.where(above, keys.shape[0] - 2, k))
+    t = be.where(below, 0.0, be.where(above, 1.0, t))
+    return k, be.where(be.isnan(w), math.nan, t)
+
+
+def locate(be, tables, y, *, method, log, decreasing, hermite_solver):
     """Segment search plus the per-segment inverse: (k, t), in backend ``be``.
 
     ``log``: LPCHIP (the tables hold log-values, y is a value); ``decreasing``:
     the keys decrease (``tables.search`` holds them negated);
     ``hermite_solver(be, x1, x2, m1, m2, y, method=...)`` is
     :func:`pchip.solver.solve_hermite` or, in :mod:`pchip.jax`, its
-    differentiable wrapper.
+    differentiable wrapper.  The compiled kernel
+    (:mod:`pchip._core.compiled`) runs :func:`segment_of`, the Hermite
+    inversion and :func:`clamp_to_range` element by element.
     """
-    xp = be.xp
-    keys, search, m_left, m_right = tables.keys, tables.search, tables.m_left, tables.m_right
-    # LPCHIP: y <= 0 is below every (positive) key: -inf clamps it.
-    w = xp.where(y > 0, xp.log(xp.where(y > 0, y, 1.0)), -xp.inf) if log else y
-    w = xp.where(xp.isnan(y), xp.nan, w)
-    target = -w if decreasing else w
-    k = xp.clip(xp.searchsorted(search, target, side="left") - 1, 0, keys.shape[0] - 2)
-    t = hermite_solver(be, keys[k], keys[k + 1], m_left[k], m_right[k], w, method=method)
-    # Keep the first u of a plateau that spans the target.
-    t = xp.where(keys[k] == keys[k + 1], 0.0, t)
-    # The clamping rule, also where an end segment is a plateau: beyond the
-    # range, the end knots (k and t chosen so that u is that knot exactly).
-    below, above = target < search[0], target > search[-1]
-    k = xp.where(below, 0, xp.where(above, keys.shape[0] - 2, k))
-    t = xp.where(below, 0.0, xp.where(above, 1.0, t))
-    return k, xp.where(xp.isnan(w), xp.nan, t)
+    k, w, target = segment_of(be, tables, y, log, decreasing)
+    t = hermite_solver(be, tables.keys[k], tables.keys[k + 1], tables.m_left[k], tables.m_right[k], w,
+                       method=method)
+    return clamp_to_range(be, tables, k, t, w, target)
 
 
-def curve_parameter(be, tables, k, t, *, uniform):
+def curve_parameter(be, tables, k, t, uniform):
     """u = u_k + h_k t, exactly u_k or u_(k+1) at t = 0 or 1, NaN kept."""
-    xp = be.xp
     u = tables.knots[k] + t if uniform else tables.knots[k] + tables.steps[k] * t
-    u = xp.where(t == 0, tables.knots[k], xp.where(t == 1, tables.knots[k + 1], u))
-    return xp.where(xp.isnan(t), xp.nan, u)
+    u = be.where(t == 0, tables.knots[k], be.where(t == 1, tables.knots[k + 1], u))
+    return be.where(be.isnan(t), math.nan, u)
 
 
-def curve_inverse(be, tables, y, *, method, log, uniform, decreasing, hermite_solver=solve_hermite):
+def curve_inverse(be, tables, y, *, method, log, uniform, decreasing, hermite_solver):
     """The u with s(u) = y: :func:`locate`, then :func:`curve_parameter`."""
     k, t = locate(be, tables, y, method=method, log=log, decreasing=decreasing,
                   hermite_solver=hermite_solver)
-    return curve_parameter(be, tables, k, t, uniform=uniform)
+    return curve_parameter(be, tables, k, t, uniform)

@@ -4,9 +4,11 @@
 ``Spline.from_scipy(piecewise_polynomial)``
 
 * ``knots=None``: the keys stand at u = 0, 1, ..., n-1, the paper's constant
-  step, and the tangents follow the paper's rules (Eqs. 1-4, with its 1e-20
-  thresholds), so every interior segment equals :func:`pchip.paper.pchip` on
-  the four surrounding keys.  At the two ends the missing neighbour is the
+  step, and the tangents follow the paper's rules (Eqs. 1-4).  By default
+  without the paper's absolute 1e-20 thresholds, so the curve is scale-free
+  (keys times 2^k give the same u); ``paper_thresholds=True`` keeps them, and
+  then every interior segment equals :func:`pchip.paper.pchip` on the four
+  surrounding keys (the figures use it where they reproduce the paper).  At the two ends the missing neighbour is the
   end key itself (d = 0 there), so the end tangent is 0 for the harmonic and
   monotone rules and d/2 for the regular one.
 * ``knots=`` (strictly increasing): the non-uniform PCHIP of Fritsch and
@@ -48,9 +50,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .backend import NUMPY
-from .hermite import TANGENT_RULES, hermite
-from .piecewise import InverseTables, curve_inverse, locate
-from .solver import DEFAULT_METHOD, check_method
+from .hermite import PAPER_EPS, TANGENT_RULES, hermite
+from ._core import compiled
+from .piecewise import InverseTables, curve_inverse, curve_parameter, locate
+from .solver import DEFAULT_METHOD, check_method, solve_hermite
 from .validation import real_array
 
 __all__ = ["Spline"]
@@ -73,12 +76,17 @@ class Spline:
     ends : {"one-sided", "flat"}, optional
         With knots: SciPy's and MATLAB's one-sided end rule (the default) or
         the paper's zero end tangents.
+    paper_thresholds : bool
+        Without knots: apply the paper's absolute thresholds (a tangent is 0
+        where |d| or |Delta| is below 1e-20, Fig. 11).  The default, False,
+        is scale-free.
 
     Raises
     ------
     ValueError
         Keys of the wrong shape, not finite, non-positive with ``log``;
-        knots not strictly increasing or of another length; an unknown rule.
+        knots not strictly increasing or of another length; an unknown rule;
+        tangents that overflow the double range.
     TypeError
         Values or knots that are not real; ``log`` not a bool.
 
@@ -95,7 +103,7 @@ class Spline:
     """
 
     def __init__(self, values: ArrayLike, knots: ArrayLike | None = None, tangents: str = "monotone",
-                 log: bool = False, ends: str | None = None) -> None:
+                 log: bool = False, ends: str | None = None, paper_thresholds: bool = False) -> None:
         values = np.array(real_array("values", values), dtype=float)   # a copy
         if values.ndim not in (1, 2):
             raise ValueError(f"values must have shape (n,) or (n, d), got shape {values.shape}")
@@ -107,6 +115,10 @@ class Spline:
             raise ValueError(f"tangents must be one of {sorted(TANGENT_RULES)}, got {tangents!r}")
         if not isinstance(log, (bool, np.bool_)):
             raise TypeError(f"log must be True or False, got {log!r}")
+        if not isinstance(paper_thresholds, (bool, np.bool_)):
+            raise TypeError(f"paper_thresholds must be True or False, got {paper_thresholds!r}")
+        if paper_thresholds and knots is not None:
+            raise ValueError("paper_thresholds=True applies to the paper's uniform rules (knots=None)")
         if log and np.any(values <= 0):
             raise ValueError("log=True (LPCHIP) needs strictly positive values")
         if ends not in (None, "one-sided", "flat"):
@@ -129,11 +141,14 @@ class Spline:
         keys = np.log(values) if log else values
         h = _columns(np.diff(knots_arr), keys)
         if knots is None:
-            m = _uniform_tangents(keys, tangents)
+            m = _uniform_tangents(keys, tangents, PAPER_EPS if paper_thresholds else 0.0)
             m_left, m_right = m[:-1], m[1:]
         else:
             m = _knot_tangents(keys, h, tangents, ends)
             m_left, m_right = h * m[:-1], h * m[1:]
+        if not (np.all(np.isfinite(m_left)) and np.all(np.isfinite(m_right))):
+            raise ValueError("the tangents overflow the double range (keys too far apart for their "
+                             "knots): scale the values down")
         self._finish(values, knots_arr, knots is None, tangents, ends, bool(log), keys, m_left, m_right)
 
     def _finish(self, values, knots, uniform, tangents, ends, log, keys, m_left, m_right):
@@ -141,6 +156,7 @@ class Spline:
         self.values, self.knots, self.uniform = values, knots, uniform
         self.tangents, self.ends, self.log = tangents, ends, log
         self._keys, self._m_left, self._m_right, self._h = keys, m_left, m_right, np.diff(knots)
+        self._device_tables = None
         for array in (self.values, self.knots, self._keys, self._m_left, self._m_right, self._h):
             array.flags.writeable = False
         d = np.diff(keys, axis=0)
@@ -322,13 +338,34 @@ class Spline:
         if backend == "jax":
             from . import jax as pj
             y = pj.real_jax_array("y", y)
-            return pj.spline_inverse(self._tables, y, method=method, log=self.log,
+            if self._device_tables is None:          # sent to the device once, kept there
+                self._device_tables = pj.device_tables(self._tables)
+            return pj.spline_inverse(self._device_tables, y, method=method, log=self.log,
                                      uniform=self.uniform, decreasing=self._decreasing)
         y = real_array("y", y)
-        with np.errstate(all="ignore"):
-            u = curve_inverse(NUMPY, self._tables, y, method=method, log=self.log,
-                              uniform=self.uniform, decreasing=self._decreasing)
-        return u if u.ndim else float(u)
+        if not compiled.AVAILABLE:
+            with np.errstate(all="ignore"):
+                u = curve_inverse(NUMPY, self._tables, y, method=method, log=self.log,
+                                  uniform=self.uniform, decreasing=self._decreasing, hermite_solver=solve_hermite)
+            return u if u.ndim else float(u)
+        _, _, u = self._compiled_locate(y, method)
+        return u.reshape(y.shape) if y.ndim else float(u[0])
+
+    def _compiled_locate(self, y, method):
+        """(k, t, u) as flat arrays, from the compiled kernel; undecided t settled exactly."""
+        flat = np.ascontiguousarray(y, dtype=np.float64).reshape(-1)
+        k = np.empty(flat.shape, dtype=np.int64)
+        t, w, u = np.empty_like(flat), np.empty_like(flat), np.empty_like(flat)
+        tables = self._tables
+        compiled.kernels().curve_locate(*tables, flat, method == "accurate", self.log, self._decreasing,
+                                        self.uniform, k, t, w, u)
+        todo = np.flatnonzero(t < 0)
+        if todo.size:
+            kt = k[todo]
+            t[todo] = compiled.HERMITE.fix(tables.keys[kt], tables.keys[kt + 1], tables.m_left[kt],
+                                           tables.m_right[kt], w[todo], -1.0 - t[todo])
+            u[todo] = curve_parameter(NUMPY, tables, kt, t[todo], self.uniform)
+        return k, t, u
 
     def locate(self, y, *, method=DEFAULT_METHOD):
         """(k, t): the segment index and the segment's parameter of :meth:`inverse`.
@@ -337,9 +374,13 @@ class Spline:
         """
         check_method(method)
         self._check_invertible()
-        with np.errstate(all="ignore"):
-            return locate(NUMPY, self._tables, real_array("y", y), method=method, log=self.log,
-                          decreasing=self._decreasing)
+        y = real_array("y", y)
+        if not compiled.AVAILABLE:
+            with np.errstate(all="ignore"):
+                return locate(NUMPY, self._tables, y, method=method, log=self.log, decreasing=self._decreasing,
+                              hermite_solver=solve_hermite)
+        k, t, _ = self._compiled_locate(y, method)
+        return k.reshape(y.shape), t.reshape(y.shape)
 
 
 def _columns(h, keys):
@@ -347,13 +388,16 @@ def _columns(h, keys):
     return h.reshape(h.shape + (1,) * (keys.ndim - 1))
 
 
-def _uniform_tangents(keys, rule):
-    """The paper's tangents at every key; the end keys are their own neighbours."""
+def _uniform_tangents(keys, rule, eps):
+    """The paper's tangents at every key; the end keys are their own neighbours
+    (``eps``: the paper's absolute threshold, or 0 for the scale-free rule)."""
     d = np.diff(keys, axis=0)
     zero = np.zeros((1,) + keys.shape[1:])
     d_prev = np.concatenate([zero, d])
     d_next = np.concatenate([d, zero])
-    return TANGENT_RULES[rule](d_prev, d_next)
+    if rule == "regular":
+        return TANGENT_RULES[rule](d_prev, d_next)
+    return TANGENT_RULES[rule](d_prev, d_next, eps)
 
 
 def _one_sided(h0, h1, m0, m1, monotone):

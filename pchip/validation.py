@@ -11,7 +11,7 @@ import numbers
 
 import numpy as np
 
-__all__ = ["real_float", "real_array", "real_arrays"]
+__all__ = ["real_float", "real_array", "real_arrays", "check_unit"]
 
 _REAL_KINDS = "biuf"
 
@@ -56,3 +56,11 @@ def real_arrays(names, values):
         return np.broadcast_arrays(*arrays)
     except ValueError as err:
         raise ValueError(f"{', '.join(names)} do not broadcast: {err}") from None
+
+
+def check_unit(name, values, allow_nan=True):
+    """ValueError naming ``name`` unless every value lies in [0, 1] (or is NaN, where allowed)."""
+    values = np.asarray(values)
+    bad = (values < 0) | (values > 1) | (False if allow_nan else np.isnan(values))
+    if np.any(bad):
+        raise ValueError(f"{name} must lie in [0, 1]; got {name} = {float(values[bad].flat[0])!r}")

@@ -158,17 +158,28 @@ def test_jax_derivatives_of_arrays_and_refusals():
 
 def test_extreme_shapes_are_certified_without_the_exact_path(monkeypatch):
     """t^3, 1 - (1 - t)^3, a flat inflection, log-uniform x down to 1e-280: the
-    bracketed start and the certificate decide every element (no exact fallback)."""
-    from pchip import bezier_kernel
+    Hermite candidate and the certificate decide every element (no exact fallback).
+
+    One limit: for x(t) = t^3 the certificate's bound counts the quadratic
+    coefficient's absolute parts (3 d1 + 2 |m1| + |m2|, whose sum cancels to 0),
+    so roots below about 2^-35 (x below about 1e-32) go to the exact path there."""
+    from pchip import exact
     calls = []
-    monkeypatch.setattr(bezier_kernel, "exact_parameter", lambda *a, **k: calls.append(a) or math.nan)
+    monkeypatch.setattr(exact, "bezier_roots", lambda *a: calls.append(a) or math.nan)
     rng = np.random.default_rng(8)
     x = np.concatenate([rng.random(500), 10.0 ** rng.uniform(-280, 0, 500)])
     for p1x, p2x in ((0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (1 / 3, 2 / 3)):
-        t = CubicBezier(p1x, 0.0, p2x, 1.0).parameter(x)
+        xs = x[x >= 1e-32] if p1x == p2x == 0.0 else x
+        t = CubicBezier(p1x, 0.0, p2x, 1.0).parameter(xs)
         assert not calls and not np.isnan(t).any()
-        sample = rng.choice(x.size, 40, replace=False)
-        assert all(oracle.is_correctly_rounded_bezier(p1x, p2x, x[i], t[i]) for i in sample)
+        sample = rng.choice(xs.size, 40, replace=False)
+        assert all(oracle.is_correctly_rounded_bezier(p1x, p2x, xs[i], t[i]) for i in sample)
+
+
+def test_tiny_roots_of_t_cubed_are_settled_exactly():
+    x = 10.0 ** np.linspace(-320, -32, 60)
+    t = CubicBezier(0.0, 0.0, 0.0, 1.0).parameter(x)
+    assert all(oracle.is_correctly_rounded_bezier(0.0, 0.0, x[i], t[i]) for i in range(x.size))
 
 
 def test_control_points_are_read_only():

@@ -22,7 +22,17 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_the_verdict_rules():
-    assert report.consistent(17, 23) and not report.consistent(0, 17)
+    n = 10 ** 6
+    # the exact test separates the two rand() readings against the paper's 17 / 2 / 0 and 23
+    assert report.count_verdict(16, n, 17).verdict == "agrees"
+    assert report.count_verdict(33, n, 17).verdict == "differs"
+    assert report.count_verdict(21, n, 23).verdict == "agrees"
+    assert report.count_verdict(40, n, 23).verdict == "differs"
+    assert report.count_verdict(1, n, 17).verdict == "differs"
+    # counts that small cannot decide, at any scale; a quick run's 1e5 cases cannot tell 17 in 1e6 from 0
+    assert report.count_verdict(4, n, 2).verdict == "too few cases to decide"
+    assert report.count_verdict(0, 10 ** 5, 17).verdict == "too few cases to decide"
+    assert report.count_verdict(0, 10 ** 6, 17).verdict == "differs"
     ours = {"t1_of_t1_t2": 4.4, "t2_of_t1_t2": 95.6, "t3": 0.1}
     assert report.roots_agree(ours, PAPER["root_selection"]["unordered"])
     assert not report.roots_agree({**ours, "t3": 0.7}, PAPER["root_selection"]["unordered"])
@@ -53,3 +63,40 @@ def test_the_summary_renders_its_verdicts():
 def test_a_missing_block_is_named():
     with pytest.raises(ValueError, match="README.md has no generated block"):
         report.replace_block("no markers here", "results", "x", source="README.md")
+
+
+def _thinned(data, factor, rng):
+    """The committed results as a run of ``factor`` times the cases would have drawn them
+    (each count thinned binomially; ``rng=None``: the expected counts, rounded)."""
+    import numpy as np
+
+    def thin(node):
+        if isinstance(node, dict):
+            out = {k: thin(v) for k, v in node.items()}
+            if "samples" in node:
+                out["samples"] = int(node["samples"] * factor)
+            return out
+        if isinstance(node, int) and not isinstance(node, bool):
+            return int(round(node * factor)) if rng is None else int(rng.binomial(node, factor))
+        return node
+    return {**data, "robustness": thin(data["robustness"]), "hypotheses": [thin(h) for h in data["hypotheses"]]}
+
+
+def test_a_quick_run_never_contradicts_the_full_one():
+    """The rules at the quick scale (the sample sizes of reproduce --quick) on the committed full-scale
+    results, thinned: every verdict is the full run's or 'too few cases to decide'."""
+    import numpy as np
+    from pchip.study.reproduce import SCALES
+    data = json.loads((ROOT / "results" / "section3.json").read_text())
+    factor = SCALES["quick"]["hypotheses"] / SCALES["full"]["hypotheses"]
+    full = {h["hypothesis"]: report.hypothesis_verdict(h) for h in data["hypotheses"]}
+    assert full["15-bit rand()/(RAND_MAX+1) inputs"][1:3] == ("explained", "explained")
+    assert full["15-bit rand()/RAND_MAX inputs"][1] == "not explained"
+    for rng in [None] + [np.random.default_rng(seed) for seed in range(20)]:
+        quick = _thinned(data, factor, rng)
+        for h in quick["hypotheses"]:
+            for q, f in zip(report.hypothesis_verdict(h), full[h["hypothesis"]]):
+                assert q in (f, "too few cases to decide"), (h["hypothesis"], q, f)
+        text = report.readme_summary(quick)
+        assert "not reproduced" not in text and "differ with NumPy's uniforms" not in text or \
+            "not explained" in full["as published: float64, NumPy uniforms"]

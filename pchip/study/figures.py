@@ -90,7 +90,7 @@ def path_figure(number):
             u = _dense(len(hx))
             entry = {"horizontal": np.array(hx), "vertical": np.array(vy), "u": u}
             for ax, (rule, title) in zip(axes, RULES):
-                px, py = Spline(hx, tangents=rule)(u), Spline(vy, tangents=rule)(u)
+                px, py = Spline(hx, tangents=rule, paper_thresholds=True)(u), Spline(vy, tangents=rule, paper_thresholds=True)(u)
                 entry[rule] = (px, py)
                 ax.plot(px, py, color=COLOURS[i], label=f"set {i + 1}")
                 ax.plot(hx, vy, "o", color=COLOURS[i], markerfacecolor="white",
@@ -169,7 +169,7 @@ def _zoom_figure(x_keys, y_keys, dotted, dotted_label, points, title, figsize=(7
                  yticks=None, speed_log=False):
     """Value (log axis) and experienced zoom speed of a dotted curve vs LPCHIP."""
     u = _dense(len(y_keys))
-    lp = Spline(y_keys, log=True)
+    lp = Spline(y_keys, log=True, paper_thresholds=True)
     curves = {"LPCHIP": lp(u), dotted_label: dotted(u)}
     x = np.interp(u, np.arange(len(x_keys)), x_keys)
     data = {"x": x, "x_keys": np.asarray(x_keys), "y_keys": np.asarray(y_keys), "curves": curves,
@@ -211,7 +211,7 @@ def fig4(base=3.146):
     """Regular cubic Hermite (dotted) vs LPCHIP (solid), six breakpoints base^x."""
     x_keys = np.arange(6.0)
     y_keys = base ** x_keys
-    regular = Spline(y_keys, tangents="regular")
+    regular = Spline(y_keys, tangents="regular", paper_thresholds=True)
     return _zoom_figure(x_keys, y_keys, regular, "regular", [],
                         f"regular vs LPCHIP, six breakpoints {base}$^x$")
 
@@ -220,7 +220,7 @@ def fig5():
     """PCHIP (dotted) vs LPCHIP (solid) in a dynamic exponential zoom."""
     x_keys = np.arange(float(len(DYNAMIC_ZOOM_LOG10)))
     y_keys = 10.0 ** np.array(DYNAMIC_ZOOM_LOG10)
-    return _zoom_figure(x_keys, y_keys, Spline(y_keys), "PCHIP", [(2.0, 1e2, r"(2, 10$^2$)")],
+    return _zoom_figure(x_keys, y_keys, Spline(y_keys, paper_thresholds=True), "PCHIP", [(2.0, 1e2, r"(2, 10$^2$)")],
                         "PCHIP vs LPCHIP, dynamic exponential zoom")
 
 
@@ -228,7 +228,7 @@ def fig6():
     """PCHIP vs LPCHIP for 10^(16x), x = 0..16 (values up to 10^256)."""
     x_keys = np.arange(17.0)
     y_keys = 10.0 ** (16.0 * x_keys)
-    return _zoom_figure(x_keys, y_keys, Spline(y_keys), "PCHIP",
+    return _zoom_figure(x_keys, y_keys, Spline(y_keys, paper_thresholds=True), "PCHIP",
                         [(4.0, 1e64, r"(4, 10$^{64}$)"), (16.0, 1e256, r"(16, 10$^{256}$)")],
                         r"PCHIP vs LPCHIP, large-scale zoom 10$^{16x}$",
                         yticks=[1e0, 1e64, 1e128, 1e192, 1e256], speed_log=True)

@@ -10,15 +10,13 @@ from __future__ import annotations
 import math
 import os
 
-from . import timing
+from . import count_test, timing
 from .experiments import PAPER, THRESHOLDS
 
-__all__ = ["POISSON_SIGMAS", "ROOT_TOLERANCE", "T3_TOLERANCE", "TIMING_TOLERANCE", "ENRICHMENT", "consistent", "roots_agree",
-           "timing_agrees", "hypothesis_verdict", "fig4_answer", "render", "render_machine",
+__all__ = ["ROOT_TOLERANCE", "T3_TOLERANCE", "TIMING_TOLERANCE", "ENRICHMENT", "count_verdict", "roots_agree",
+           "timing_agrees", "hypothesis_verdict", "ranked_hypotheses", "fig4_answer", "render", "render_machine",
            "readme_summary", "replace_block", "solver_table"]
 
-#: Counts agree when they differ by at most this many Poisson standard deviations.
-POISSON_SIGMAS = 3.0
 #: Root-selection percentages agree within the rounding of the paper's
 #: printed values: t1 and t2 are integers (4 / 96, 44 / 56), t3 has one
 #: decimal (~0.1, ~0.4).
@@ -28,9 +26,27 @@ T3_TOLERANCE = 0.05
 TIMING_TOLERANCE = timing.TIMING_TOLERANCE
 
 
-def consistent(ours, paper):
-    """Counts agree within 3 Poisson standard deviations of the larger count."""
-    return abs(ours - paper) <= POISSON_SIGMAS * math.sqrt(max(ours, paper, 1))
+#: The thresholds of each method's counts that the paper reports.
+COUNTS = {"analytic": ("1e-16", "1e-15", "1e-14"), "newton": ("1e-9", "1e-8", "1e-7"),
+          "newton_delta_1e-8": ("1e-9",)}
+_RULE = (f"a count is compared with the paper's (out of {count_test.PAPER_SAMPLES:,} cases) by the exact "
+         "conditional test of two Poisson counts at the sample sizes they were drawn at (two-sided, "
+         f"level {count_test.ALPHA:g}); where the paper's rate predicts fewer than {count_test.MIN_EXPECTED} "
+         f"cases in our sample, only a difference at p < {count_test.STRONG:g} is called one, and otherwise "
+         "the verdict is 'too few cases to decide'")
+
+
+def count_verdict(ours, n_ours, paper):
+    """:class:`pchip.study.count_test.Comparison` of our count (out of ``n_ours``) with the paper's."""
+    return count_test.compare(ours, n_ours, paper)
+
+
+def _group_status(comparisons):
+    """'explained' (none differs, one agrees at least), 'not explained', or too few to decide."""
+    verdicts = [c.verdict for c in comparisons]
+    if "differs" in verdicts:
+        return "not explained"
+    return "explained" if "agrees" in verdicts else count_test.TOO_FEW
 
 
 def roots_agree(ours, paper):
@@ -47,12 +63,27 @@ def timing_agrees(ratio, paper=PAPER["analytic_over_newton"]):
 
 
 def hypothesis_verdict(h, paper=PAPER["robustness"]):
-    """(analytic explained, Newton explained, delta 1e-8 explained, residual stop explained)."""
-    a, n, n8, res = h["analytic"], h["newton"], h["newton_delta_1e-8"], h["newton_residual_stop"]
-    return (all(consistent(a[t], paper["analytic"][t]) for t in ("1e-16", "1e-15", "1e-14")),
-            all(consistent(n[t], paper["newton"][t]) for t in ("1e-9", "1e-8", "1e-7")),
-            consistent(n8["1e-9"], paper["newton_delta_1e-8"]["1e-9"]),
-            all(consistent(res[t], paper["newton"][t]) for t in ("1e-9", "1e-8", "1e-7")))
+    """The status of each count group under hypothesis ``h`` ('explained', 'not explained' or too few
+    to decide): (analytic, Newton, Newton with delta 1e-8, Newton stopped on the residual)."""
+    n = h["samples"]
+
+    def group(counts, method, paper_method=None):
+        return _group_status([count_verdict(counts[t], n, paper[paper_method or method][t]) for t in COUNTS[method]])
+
+    return (group(h["analytic"], "analytic"), group(h["newton"], "newton"),
+            group(h["newton_delta_1e-8"], "newton_delta_1e-8"),
+            group(h["newton_residual_stop"], "newton", "newton"))
+
+
+def ranked_hypotheses(hyps, method, paper=PAPER["robustness"]):
+    """Hypotheses from best to worst: the Poisson log-likelihood of the paper's counts of ``method``
+    ("analytic", or "newton" with its delta 1e-8 count) under the rates each one measured."""
+    def score(h):
+        pairs = [(h[method][t], paper[method][t]) for t in COUNTS[method]]
+        if method == "newton":
+            pairs.append((h["newton_delta_1e-8"]["1e-9"], paper["newton_delta_1e-8"]["1e-9"]))
+        return count_test.log_likelihood(pairs, h["samples"])
+    return sorted(((score(h), h["hypothesis"]) for h in hyps), reverse=True)
 
 
 def fig4_answer(zoom, paper=PAPER["fig4_base"]):
@@ -141,6 +172,11 @@ def _root_section(rs):
     return "\n".join(text), ok
 
 
+def _count_cell(ours, n, paper):
+    c = count_verdict(ours, n, paper)
+    return f"{ours} (paper {paper}: {c.verdict}, p = {c.p_value:.2g})"
+
+
 def _count_rows(rob, methods, distribution_rob=None):
     rows = []
     for method in methods:
@@ -149,7 +185,7 @@ def _count_rows(rob, methods, distribution_rob=None):
         for th in THRESHOLDS:
             p = PAPER["robustness"].get(method, {}).get(th)
             o = ours[th]
-            cells.append(f"{o}" if p is None else f"{o} (paper {p}, {'ok' if consistent(o, p) else 'differs'})")
+            cells.append(f"{o}" if p is None else _count_cell(o, rob["samples"], p))
         rows.append(cells)
     return rows
 
@@ -160,14 +196,14 @@ def _robustness_section(rob):
     rows_inc = [[m] + [str(inc[m][th]) for th in THRESHOLDS]
                 for m in ("analytic", "newton", "newton_delta_1e-8", "fast", "accurate")]
     acc = rob["accurate"]
-    attainable = all(acc[t] <= PAPER["robustness"]["analytic"][t] or consistent(acc[t], PAPER["robustness"]["analytic"][t])
+    attainable = all(acc[t] <= PAPER["robustness"]["analytic"][t]
+                     or count_verdict(acc[t], rob["samples"], PAPER["robustness"]["analytic"][t]).verdict != "differs"
                      for t in ("1e-16", "1e-15", "1e-14"))
     text = [
         "## 2. Robustness (Eq. 26)",
         "",
         f"{rob['samples']} random cases ({rob['distribution']} inputs), t0 ~ U(0, 1); counts of "
-        "eps = |t - t0| above each threshold. Verdict rule: a count agrees with the paper's when the two "
-        f"differ by at most {POISSON_SIGMAS:g} Poisson standard deviations of the larger.",
+        f"eps = |t - t0| above each threshold. Verdict rule: {_RULE}.",
         "",
         _table(["method"] + [f"> {t}" for t in THRESHOLDS], rows),
         "",
@@ -191,16 +227,16 @@ def _hypothesis_rows(hyps):
     rows, verdicts = [], []
     for h in hyps:
         a, n, n8, res = h["analytic"], h["newton"], h["newton_delta_1e-8"], h["newton_residual_stop"]
-        ana_ok, newt_ok, n8_ok, res_ok = hypothesis_verdict(h)
+        ana, newt, n8_status, res_status = hypothesis_verdict(h)
         rows.append([h["hypothesis"], str(h["flat_segments"]),
                      f"{a['1e-16']} / {a['1e-15']} / {a['1e-14']}",
                      f"{n['1e-9']} / {n['1e-8']} / {n['1e-7']}",
                      str(n8["1e-9"]),
                      f"{res['1e-9']} / {res['1e-8']} / {res['1e-7']}",
-                     ("analytic " + ("yes" if ana_ok else "no")) + ", Newton " + ("yes" if newt_ok else "no")
-                     + (" (delta 1e-8: yes)" if n8_ok else " (delta 1e-8: no)")
-                     + (", residual stop: yes" if res_ok else "")])
-        verdicts.append((h["hypothesis"], ana_ok, newt_ok, n8_ok))
+                     f"analytic: {ana}; Newton: {newt} (delta 1e-8: {n8_status})"
+                     + (f"; residual stop: {res_status}" if res_status == "explained" else "")])
+        verdicts.append((h["hypothesis"], ana == "explained", newt == "explained", n8_status == "explained",
+                         count_test.TOO_FEW in (ana, newt)))
     return rows, verdicts
 
 
@@ -214,8 +250,8 @@ def _hypothesis_intro(samples):
             f"counts above 1e-16 / 1e-15 / 1e-14 (paper {_paper_counts('analytic', ('1e-16', '1e-15', '1e-14'))}); "
             f"Newton (delta 1e-9) above 1e-9 / 1e-8 / 1e-7 (paper {_paper_counts('newton', ('1e-9', '1e-8', '1e-7'))}); "
             f"Newton with delta 1e-8 above 1e-9 (paper {PAPER['robustness']['newton_delta_1e-8']['1e-9']}); "
-            "Newton stopped on the residual |f| < delta instead of the step. 'yes' = every count agrees by "
-            "the Poisson rule of section 2.")
+            "Newton stopped on the residual |f| < delta instead of the step. A group is 'explained' when none "
+            "of its counts differs and at least one agrees, by the rule of section 2 (p-values there).")
 
 
 def _tail_line(hyps):
@@ -228,8 +264,10 @@ def _tail_line(hyps):
 
 def _hypotheses_section(hyps):
     rows, verdicts = _hypothesis_rows(hyps)
-    explains_newton = [v[0] for v in verdicts if v[2]]
+    explains_newton = [v[0] for v in verdicts if v[2] and v[3]]
     explains_analytic = [v[0] for v in verdicts if v[1]]
+    too_few = all(v[4] for v in verdicts)
+    ranking = ranked_hypotheses(hyps, "newton")
     text = [
         "## 3. Why the counts differ: hypotheses and verdicts",
         "",
@@ -241,12 +279,17 @@ def _hypotheses_section(hyps):
         "",
         "**Verdicts.**",
         "",
-        "- Newton's counts are explained by: " + (", ".join(explains_newton) if explains_newton else "no hypothesis tested") + ".",
+        "- Newton's counts (and the delta 1e-8 count) are explained by: "
+        + (", ".join(explains_newton) if explains_newton else
+           f"{count_test.TOO_FEW} (n = {hyps[0]['samples']})" if too_few else "no hypothesis tested") + ".",
         "- The analytic counts are explained by: " + (", ".join(explains_analytic) if explains_analytic else
-                                                     "no hypothesis tested (listed as unexplained below)") + ".",
+                                                     f"{count_test.TOO_FEW} (n = {hyps[0]['samples']})" if too_few
+                                                     else "no hypothesis tested (listed as unexplained below)") + ".",
+        "- Ranked by the Poisson log-likelihood of the paper's Newton counts under each hypothesis' rates "
+        "(higher is closer): " + "; ".join(f"{name} ({score:.1f})" for score, name in ranking) + ".",
         _tail_line(hyps),
     ]
-    return "\n".join(text), explains_newton, explains_analytic
+    return "\n".join(text), explains_newton, explains_analytic, too_few
 
 
 def _split_section(splits, rel):
@@ -540,13 +583,16 @@ def render(data, zoom, figures_dir, results_dir):
 
     roots_text, roots_ok = _root_section(data["root_selection"])
     rob_text, attainable = _robustness_section(data["robustness"])
-    hyp_text, explains_newton, explains_analytic = _hypotheses_section(data["hypotheses"])
+    hyp_text, explains_newton, explains_analytic, too_few = _hypotheses_section(data["hypotheses"])
     hits, _ = fig4_answer(zoom)
+    undecided = f"{count_test.TOO_FEW} (n = {data['robustness']['samples']}; the full scale decides)"
     unexplained = []
-    if not explains_analytic:
+    if too_few:
+        pass
+    elif not explains_analytic:
         unexplained.append("the analytic robustness counts "
                            f"({_paper_counts('analytic', ('1e-16', '1e-15', '1e-14'))} above 1e-16 / 1e-15 / 1e-14)")
-    if not explains_newton:
+    if not explains_newton and not too_few:
         unexplained.append("Newton's robustness counts")
     if not hits:
         unexplained.append(f"the base {PAPER['fig4_base']:g} of Fig. 4 (section 6)")
@@ -561,11 +607,12 @@ def render(data, zoom, figures_dir, results_dir):
         "## Summary\n\n" + "\n".join([
             f"- Root selection: {'reproduces' if roots_ok else 'differs'} (section 1).",
             "- Robustness, Newton: " + ("explained by " + ", ".join(explains_newton) if explains_newton
-                                         else "not reproduced") + " (sections 2-3).",
+                                         else undecided if too_few else "not reproduced") + " (sections 2-3).",
             "- Robustness, analytic: " + ("explained by " + ", ".join(explains_analytic) if explains_analytic
-                                           else "not reproduced" + ("; not attainable in double precision "
-                                                                    "with inputs of this kind"
-                                                                    if not attainable else "")) + " (sections 2-3).",
+                                           else undecided if too_few else
+                                           "not reproduced" + ("; not attainable in double precision "
+                                                               "with inputs of this kind"
+                                                               if not attainable else "")) + " (sections 2-3).",
             "- Timing ratio: measured per machine ([machine.md](machine.md)).",
             "- The solvers in use (section 8): correctly rounded in every case: "
             + (", ".join(n for n in data["solvers_in_use"]["portable"]["random"]
@@ -609,7 +656,7 @@ def render_machine(machine, times, portable):
         diff.append([d, str(moved), _triple([ra[t] for t in ("1e-16", "1e-15", "1e-14")]),
                      _triple([rb[t] for t in ("1e-16", "1e-15", "1e-14")])])
     hyp_rows, verdicts = _hypothesis_rows(machine["hypotheses"])
-    explains = [v[0] for v in verdicts if v[1] or v[2]]
+    explains = [v[0] for v in verdicts if v[1] or (v[2] and v[3])]
     return "\n\n".join([
         "# This machine's numbers",
         f"Generated by `python -m pchip reproduce` ({machine['scale']} scale, seed {machine['seed']}) from "
@@ -649,37 +696,51 @@ def readme_summary(data):
     q = hyps.get("15-bit rand()/(RAND_MAX+1) inputs")
     split = data["error_split"]["unordered"]["methods"]
     roots_ok = all(roots_agree(rs[d], PAPER["root_selection"][d]) for d in ("unordered", "increasing"))
-    newton_ok = all(consistent(rob["newton"][t], PAPER["robustness"]["newton"][t]) for t in ("1e-9", "1e-8", "1e-7"))
-    analytic_ok = all(consistent(rob["analytic"][t], PAPER["robustness"]["analytic"][t])
-                      for t in ("1e-16", "1e-15", "1e-14"))
-    explains_analytic = [h["hypothesis"] for h in data["hypotheses"] if hypothesis_verdict(h)[0]]
-    explains_newton = [h["hypothesis"] for h in data["hypotheses"] if hypothesis_verdict(h)[1]]
+    n = rob["samples"]
+    newton_status = _group_status([count_verdict(rob["newton"][t], n, PAPER["robustness"]["newton"][t])
+                                   for t in COUNTS["newton"]])
+    analytic_status = _group_status([count_verdict(rob["analytic"][t], n, PAPER["robustness"]["analytic"][t])
+                                     for t in COUNTS["analytic"]])
+    verdicts = {h["hypothesis"]: hypothesis_verdict(h) for h in data["hypotheses"]}
+    explains_analytic = [name for name, v in verdicts.items() if v[0] == "explained"]
+    explains_newton = [name for name, v in verdicts.items() if v[1] == "explained" and v[2] == "explained"]
+    best = ranked_hypotheses(data["hypotheses"], "newton")[0][1]
     hits, closest = fig4_answer(data["fig4_base"])
+    tail = q["newton_tail"] if q else None
     lines = [
         f"* **Root selection {'reproduces' if roots_ok else 'differs'}** ({rs['unordered']['samples']} cases each): "
         f"t1 / t2 / t3 = {rs['unordered']['t1_of_t1_t2']:.2f} / {rs['unordered']['t2_of_t1_t2']:.2f} / "
         f"{rs['unordered']['t3']:.3f} % on unordered inputs (paper {_paper_roots('unordered')}) and "
         f"{rs['increasing']['t1_of_t1_t2']:.2f} / {rs['increasing']['t2_of_t1_t2']:.2f} / {rs['increasing']['t3']:.3f} % "
         f"on increasing inputs (paper {_paper_roots('increasing')}).",
-        f"* **Newton's robustness counts {'agree' if newton_ok else 'differ'}"
-        + ("" if newton_ok or not explains_newton else
-           f" with NumPy's uniforms; {', '.join(explains_newton)} explain them") + f"** ({rob['samples']} cases): "
+        "* **Newton's robustness counts: "
+        + {"explained": "they agree with NumPy's uniforms", "not explained": "they differ with NumPy's uniforms"}.get(
+            newton_status, f"{count_test.TOO_FEW} (n = {n})")
+        + ("" if newton_status == "explained" or not explains_newton else
+           f"; {_and(f'`{h}`' for h in explains_newton)} {'explains' if len(explains_newton) == 1 else 'explain'} "
+           "them") + f"** ({n} cases; exact test of two Poisson counts, REPORT section 2): "
         f"with NumPy's uniforms, {rob['newton']['1e-9']} / {rob['newton']['1e-8']} / {rob['newton']['1e-7']} "
         f"cases above 1e-9 / 1e-8 / 1e-7 (paper {_paper_counts('newton', ('1e-9', '1e-8', '1e-7'))})."
         + (f" With 15-bit `rand()/(RAND_MAX+1)` inputs: {q['newton']['1e-9']} / {q['newton']['1e-8']} / "
            f"{q['newton']['1e-7']}, and {q['newton_delta_1e-8']['1e-9']} with delta = 1e-8 "
-           f"(paper {PAPER['robustness']['newton_delta_1e-8']['1e-9']}). Of those "
-           f"{q['newton_tail']['cases']} cases, {q['newton_tail']['flat_tangent_at_t0']} have t0 exactly at an end "
-           "(inputs on a 1/32768 grid) with a flat tangent there: a double root, where Newton converges only "
-           "linearly." if q else ""),
-        f"* **The analytic method's counts {'agree' if analytic_ok else 'do not reproduce'}**: "
+           f"(paper {PAPER['robustness']['newton_delta_1e-8']['1e-9']}). "
+           + (f"All {tail['cases']} of those cases have" if tail["flat_tangent_at_t0"] == tail["cases"] else
+              f"{tail['flat_tangent_at_t0']} of those {tail['cases']} cases have")
+           + " t0 exactly at an end (inputs on a 1/32768 grid) with a flat tangent there: a double root, where "
+           "Newton converges only linearly." if q else "")
+        + f" Of the hypotheses tested, the closest to the paper's counts (Poisson likelihood) is `{best}`.",
+        "* **The analytic method's counts "
+        + {"explained": "agree", "not explained": "do not reproduce"}.get(analytic_status,
+                                                                          f"-- {count_test.TOO_FEW} (n = {n})")
+        + "**: "
         f"{rob['analytic']['1e-16']} / {rob['analytic']['1e-15']} / {rob['analytic']['1e-14']} cases above "
         f"1e-16 / 1e-15 / 1e-14 with a correctly rounded libm "
         f"(paper {_paper_counts('analytic', ('1e-16', '1e-15', '1e-14'))}). Even the exact inverse of the rounded y "
         f"exceeds 1e-16 in {rob['accurate']['1e-16']} cases"
         + (", so the paper's counts are not attainable in double precision" if rob['accurate']['1e-16'] >
            PAPER["robustness"]["analytic"]["1e-16"] else "")
-        + ("; " + ", ".join(explains_analytic) + " explain them." if explains_analytic else
+        + ("; " + _and(f"`{h}`" for h in explains_analytic)
+           + (" explains them." if len(explains_analytic) == 1 else " explain them.") if explains_analytic else
            "; no float64 hypothesis tested explains them (the x87 and float32 rows are in results/machine.md)."),
         f"* **Accuracy, beyond the paper** ({data['error_split']['unordered']['samples']} cases against mpmath): "
         "within 1 ulp of the exact inverse (% correctly rounded, i.e. within 0.5 ulp, in brackets) in "
@@ -698,6 +759,12 @@ def readme_summary(data):
     if "solvers_in_use" in data:
         lines.append(_solvers_readme_line(data["solvers_in_use"]))
     return "\n".join(lines)
+
+
+def _and(items):
+    """'a', 'a and b', 'a, b and c'."""
+    items = list(items)
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
 def _solvers_readme_line(study):

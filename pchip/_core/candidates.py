@@ -1,0 +1,264 @@
+"""The candidate stage: a safeguarded Halley iteration on scale-free ratios.
+
+Every inversion of the package (PCHIP, Hermite segments, CSS timing
+functions) starts here; ``method="fast"`` stops here, ``"accurate"`` hands
+the candidate to the certificate (:mod:`pchip._core.certificate`).
+
+How the candidate stays scale-free:
+
+* **No absolute thresholds.**  Only ratios of differences enter:
+  s = (y - x1) / (x2 - x1), and the tangent ratios
+  alpha = m1 / d1 = 2 q0 / (q0 + 1), beta = m2 / d1 = 2 q2 / (q2 + 1) with
+  q0 = d0 / d1, q2 = d2 / d1, zero where the neighbouring differences differ
+  in sign (Eq. 4).  In those terms the segment is
+  p(t) = alpha t + (3 - 2 alpha - beta) t^2 + (alpha + beta - 2) t^3 with
+  p(0) = 0, p(1) = 1, whatever the scale or direction of the data, so
+  multiplying every input by 2^k gives bit-identical t.  Data near the ends
+  of the exponent range is first scaled by an exact power of two.
+* **Solve near t = 0, where doubles are dense.**  For s > 1/2 the mirrored
+  segment is solved (alpha and beta swapped, target (x2 - y) / (x2 - x1)).
+* **A good start.**  The quadratic expansion at t = 0 is inverted in the
+  stable form 2 s / (alpha + sqrt(alpha^2 + 4 c s)); it is exact as the end
+  tangent flattens (m = 0), where Newton converges only linearly.
+* **Targets below the double range.**  When y - x1 is tiny against the span
+  (s < 2^-898, possibly below the smallest double), s is kept as a
+  mantissa and an exponent, taken from y - x1 before any scaling, and the
+  root, then below 2^-448, is that of the quadratic (the cubic term is
+  2^-448 of it), solved in the scaled variable t 2^k (:func:`tiny_root`).
+* **Safeguarded Halley iteration**, a fixed number of steps, with a bracket
+  from the residual's sign; a step leaving it is replaced by bisection.
+
+Every function takes the backend ``be`` first (:mod:`pchip.backend`,
+:mod:`pchip.jax`, and the compiled one of :mod:`pchip._core.compiled`, which
+compiles these same functions element by element with numba).
+"""
+from __future__ import annotations
+
+import math
+
+__all__ = ["FAST_ITERATIONS", "ACCURATE_ITERATIONS", "HERMITE_ACCURATE_ITERATIONS", "CONVERGED", "TINY_S",
+           "SPLIT", "tangent_ratios", "cube_root_start", "quadratic_start", "halley", "polish", "tiny_root", "solve_ratios",
+           "fast_pchip", "fast_hermite", "conventions"]
+
+#: Safeguarded Halley steps in double precision: the fast method's, and the
+#: accurate method's before its certificate (which needs t within 16 ulps).
+FAST_ITERATIONS = 3
+ACCURATE_ITERATIONS = 3
+#: Hermite segments may have tangent ratios up to 3 (knots), where Halley's
+#: steps start further away: one more keeps the certificate deciding them.
+HERMITE_ACCURATE_ITERATIONS = 4
+#: A step this small relative to t counts as converged.
+CONVERGED = 2.0 ** -48
+#: s below 2^TINY_S (as mantissa in (1/2, 2) and exponent) is solved by tiny_root.
+TINY_S = -898
+
+
+def tangent_ratios(be, q0, q2):
+    """Both tangent ratios 2 q / (q + 1) (q = d_other / d1) with one division.
+
+    q <= 0 (a sign change, or a zero step) gives 0; q is capped at 2^200, where
+    the ratio is 2 to double precision, so the common denominator cannot overflow.
+    """
+    q0 = be.clip(q0, 0.0, 2.0 ** 200)
+    q2 = be.clip(q2, 0.0, 2.0 ** 200)
+    r = be.divide(2.0, (q0 + 1.0) * (q2 + 1.0))
+    return q0 * (q2 + 1.0) * r, q2 * (q0 + 1.0) * r
+
+
+def cube_root_start(be, v):
+    """About v^(1/3) (within 2 %) for v > 0, from frexp, ldexp and one Newton step.
+
+    Only exact scalings and + - * / enter, so every backend gives the same bits
+    (a libm cbrt or pow would not)."""
+    m, e = be.frexp(v)
+    # q = floor(e / 3) without an integer division (XLA will not fuse one):
+    # 43691 / 2^17 exceeds 1/3 by 2.5e-6, too little to matter for e + 1536 in [0, 2600].
+    q = (((e + 1536) * 43691) >> 17) - 512
+    w = be.ldexp(m, e - 3 * q)              # v = w 2^(3 q), w in [1/2, 4)
+    u = 0.6 + 0.25 * w                       # within 13 % of w^(1/3) on [1/2, 4)
+    u = (2.0 * u + be.divide(w, u * u)) * (1.0 / 3.0)
+    return be.ldexp(u, q)
+
+
+def quadratic_start(be, s, a, b):
+    """Initial t for s <= 1/2 from the quadratic expansion a t + c t^2 = s at t = 0.
+
+    Where the cubic term dominates (near t^3 at an end, tangent ratios 0 and 3:
+    a CSS ``cubic-bezier(0, ., 0, .)``, or non-uniform knots), the quadratic
+    estimate is far above the root (or infinite); there the start is the
+    smaller of it and (s / c3)^(1/3), both upper bounds of the root when
+    c3 > 0, from which Halley converges in three steps.
+    """
+    c = 3.0 - 2.0 * a - b
+    g = be.divide(2.0 * s, a + be.sqrt(be.maximum(a * a + 4.0 * c * s, 0.0)))
+    c3 = (a + b) - 2.0
+    cubic = (c3 > 0.0) & (s > 0.0) & be.logical_not(c3 * g * g * g <= 4.0 * s)
+    if be.some(cubic):
+        g = be.where(cubic, be.minimum(g, cube_root_start(be, be.divide(s, be.where(cubic, c3, 1.0)))), g)
+    g = be.where(be.isfinite(g), g, s)
+    return be.clip(g, 0.0, 1.0)
+
+
+def halley(be, s, a, b, iterations):
+    """Solve a t + c2 t^2 + c3 t^3 = s (0 < s <= 1/2) by safeguarded Halley steps.
+
+    Each step keeps a bracket [lo, hi] from the residual's sign; a step
+    leaving it is replaced by bisection.  A step of a few ulps counts as
+    converged and is taken as is, so that rounding noise in the residual's
+    sign near the root never triggers a bisection jump.
+    """
+    c2 = 3.0 - 2.0 * a - b
+    c3 = (a + b) - 2.0
+    c2_2, c3_3, c3_6 = 2.0 * c2, 3.0 * c3, 6.0 * c3
+    t = quadratic_start(be, s, a, b)
+    lo = 0.0 * t
+    hi = lo + 1.0
+    for _ in range(iterations):
+        r = t * (a + t * (c2 + t * c3)) - s
+        dp = a + t * (c2_2 + c3_3 * t)
+        dpp = c2_2 + c3_6 * t
+        lo = be.where(r < 0, t, lo)
+        hi = be.where(r > 0, t, hi)
+        t_new = t - be.divide(2.0 * r * dp, 2.0 * dp * dp - r * dpp)
+        converged = be.abs(t_new - t) <= CONVERGED * be.abs(t)
+        inside = converged | ((t_new >= lo) & (t_new <= hi))
+        t = be.where(r == 0, t, be.where(inside, t_new, 0.5 * (lo + hi)))
+    return t
+
+
+#: 2^27 + 1, Dekker's splitting constant.
+SPLIT = 134217729.0
+
+
+def polish(be, t, s, a, b):
+    """One Newton step on a residual evaluated as if in twice the precision.
+
+    The Halley iterate is limited by the double evaluation of p(t) - s and
+    of its coefficients c2 = 3 - 2a - b, c3 = a + b - 2 (each errs by about
+    2^-53 of p, which near t = 1/2, where p' can be as small as 1/2 and
+    ulp(t) = 2^-54, is a few ulps of t).  Here the coefficients' rounding
+    errors are recovered exactly (TwoSum) and the Horner evaluation is
+    compensated (Graillat, Langlois & Louvet 2005: error-free products by
+    Dekker's splitting, error-free sums), so the step leaves only the
+    rounding of s, a and b.  Written out, with no helper calls, because it
+    runs on Python floats one inversion at a time too.
+    """
+    m = -2.0 * a                                   # exact
+    c2 = 3.0 + m
+    z = c2 - 3.0
+    e2 = (3.0 - (c2 - z)) + (m - z)
+    u = c2 - b
+    z = u - c2
+    e2 = e2 + ((c2 - (u - z)) + (-b - z))
+    c2 = u
+    c3 = a + b
+    z = c3 - a
+    e3 = (a - (c3 - z)) + (b - z)
+    u = c3 - 2.0
+    z = u - c3
+    e3 = e3 + ((c3 - (u - z)) + (-2.0 - z))
+    c3 = u
+    q = SPLIT * t
+    th = q - (q - t)
+    tl = t - th
+    v, err = c3, e3
+    for coefficient, coefficient_error in ((c2, e2), (a, 0.0), (-s, 0.0)):
+        p = v * t                                  # TwoProduct(v, t)
+        q = SPLIT * v
+        vh = q - (q - v)
+        vl = v - vh
+        pe = ((vh * th - p) + vh * tl + vl * th) + vl * tl
+        v = p + coefficient                        # TwoSum(p, coefficient)
+        z = v - p
+        se = (p - (v - z)) + (coefficient - z)
+        err = err * t + ((pe + se) + coefficient_error)
+    dp = a + t * (2.0 * c2 + 3.0 * c3 * t)
+    step = be.divide(v + err, dp)
+    return be.where(be.abs(step) <= 2.0 ** -30 * t, t - step, t)
+
+
+def tiny_root(be, s_m, s_e, a, b):
+    """The root of a t + c2 t^2 = s for s = s_m 2^s_e below 2^-898 (s_m in (1/2, 2)).
+
+    The root is below 2^-448, so the cubic term is negligible (2^-448 of the
+    quadratic one).  With t = u 2^-k, k = floor(-s_e / 2), the equation is
+    a 2^k u + c2 u^2 = sigma, sigma = s 2^(2k) in [1/4, 2), solved in the stable
+    form; where a 2^k > 2^30 the quadratic term is below 2^-57 of the linear
+    one and t = s / a.  Only exact scalings and one final rounding (possibly
+    to a subnormal) are involved.
+    """
+    c2 = 3.0 - 2.0 * a - b
+    k = (-s_e) // 2
+    sigma = be.ldexp(s_m, s_e + 2 * k)
+    a_k = be.ldexp(a, k)
+    linear = a_k > 2.0 ** 30
+    t_linear = be.ldexp(be.divide(s_m, a), s_e)
+    a_q = be.minimum(a_k, 2.0 ** 30)
+    u = be.divide(2.0 * sigma, a_q + be.sqrt(be.maximum(a_q * a_q + 4.0 * c2 * sigma, 0.0)))
+    u = be.where(sigma > 0, u, 0.0)      # s flushed to 0 (XLA): t = 0, not 0 / 0
+    return be.where(linear, t_linear, be.ldexp(u, -k))
+
+
+def solve_ratios(be, x1, x2, y, scaled, alpha, beta, iterations, polished=True):
+    """t from the segment's ratios, mirrored to solve near t = 0.
+
+    ``scaled = (k1, k2, ky, d1, inv_d1, down)``: the rescaled end values and
+    target, d1 = k2 - k1, its reciprocal, and the mask of data scaled down
+    (where a tiny y - x1 is taken from the unscaled values instead).
+    ``polished=False`` skips :func:`polish` (the accurate method's certificate
+    takes its own Newton step).
+    """
+    k1, k2, ky, d1, inv_d1, down = scaled
+    n_lo = ky - k1
+    mirror = n_lo * inv_d1 > 0.5
+    n = be.where(mirror, k2 - ky, n_lo)
+    a = be.where(mirror, beta, alpha)
+    b = be.where(mirror, alpha, beta)
+    s = be.divide(n, d1)
+    t = halley(be, s, a, b, iterations)
+    # Below t = 1/4 the double evaluation's error is already within an ulp or
+    # two of t (it scales with t); above, where ulp(t) stops shrinking with
+    # the residual's size, polish (the same selection on every backend).
+    wide = t > 0.25
+    if polished and be.some(wide):
+        t = be.where(wide, polish(be, t, s, a, b), t)
+    # Targets below the double range, as mantissa and exponent (an element
+    # outside `maybe` has s >= 2^-890, so it is not tiny: skipping is exact).
+    maybe = down | (be.abs(s) < 2.0 ** -890)
+    if be.some(maybe):
+        raw = be.where(mirror, x2 - y, y - x1)
+        use_raw = down & be.isfinite(raw)
+        n_m, n_e = be.frexp(be.where(use_raw, raw, n))
+        d_m, d_e = be.frexp(d1)
+        s_e = n_e - d_e - be.exponent_where(use_raw, 64, 0)
+        t = be.where(s_e < TINY_S, tiny_root(be, be.divide(n_m, d_m), s_e, a, b), t)
+    return be.clip(be.where(mirror, 1.0 - t, t), 0.0, 1.0)
+
+
+def fast_pchip(be, x0, x1, x2, x3, y, iterations, polished=True):
+    (k1, k2, k0, k3, ky), down = be.rescale(x1, x2, x0, x3, y)
+    d1 = k2 - k1
+    inv_d1 = be.reciprocal(d1)
+    alpha, beta = tangent_ratios(be, (k1 - k0) * inv_d1, (k3 - k2) * inv_d1)
+    return solve_ratios(be, x1, x2, y, (k1, k2, ky, d1, inv_d1, down), alpha, beta, iterations, polished)
+
+
+def fast_hermite(be, x1, x2, m1, m2, y, iterations, polished=True):
+    (k1, k2, km1, km2, ky), down = be.rescale(x1, x2, m1, m2, y)
+    d1 = k2 - k1
+    inv_d1 = be.reciprocal(d1)
+    return solve_ratios(be, x1, x2, y, (k1, k2, ky, d1, inv_d1, down),
+                         km1 * inv_d1, km2 * inv_d1, iterations, polished)
+
+
+def conventions(be, x1, x2, y, *others):
+    """(mask, value) of the inversions the conventions settle (on the unscaled inputs)."""
+    up = be.less(x1, x2)
+    below = be.where(up, be.less_equal(y, x1), be.less_equal(x1, y))
+    above = be.where(up, be.less_equal(x2, y), be.less_equal(y, x2))
+    same = be.equal(x1, x2)
+    value = be.where(same, 0.5, be.where(below, 0.0, 1.0))
+    nan = be.isnan(y) | be.logical_not(be.isfinite(x1) & be.isfinite(x2))
+    for v in others:
+        nan = nan | be.isnan(v)
+    return below | above | same | nan, be.where(nan, math.nan, value)

@@ -1,0 +1,188 @@
+"""The certificate: one proof of correct rounding for every inversion of the package.
+
+PCHIP segments, Hermite segments and CSS timing functions are one problem
+here: a cubic P(t) = x1 + m1 t + (3 d1 - 2 m1 - m2) t^2 + (m1 + m2 - 2 d1) t^3,
+increasing on [0, 1], with its end tangents m1, m2 given as double-double
+pairs (exact for Hermite segments, about 2^-100 relative for the harmonic
+PCHIP tangents, 3 p1x and 3 (1 - p2x) exact or nearly so for CSS).
+:func:`certify` takes one Newton step from the candidate in double-double
+and reads the exact residual's sign at the two midpoints around the result
+with one named bound, ``BOUND_RELATIVE * M + BOUND_ABSOLUTE``
+(:mod:`pchip._core.bound` recomputes it from the error model).  Undecided
+inversions are encoded once (:func:`encode`) and settled exactly by
+:mod:`pchip.exact`.
+"""
+from __future__ import annotations
+
+from .. import doubledouble as ddm
+from .candidates import SPLIT
+
+__all__ = ["BOUND_RELATIVE", "BOUND_ABSOLUTE", "SMALLEST_T", "LARGEST_STEP", "tangent_dd", "residual_dd",
+           "certify", "encode", "dd_pchip_tangents"]
+
+#: The certificate's bound on its own rounding errors, relative to the sum of
+#: the residual's absolute terms M (derived by :mod:`pchip._core.bound`, with
+#: a margin of 2^4), and absolute (underflow, XLA's flush to zero: the
+#: derivation gives 2^-1006; 2^-990 keeps more margin at no cost, since only
+#: roots below 2^-960 are ever near it).
+BOUND_RELATIVE = 2.0 ** -93
+BOUND_ABSOLUTE = 2.0 ** -990
+#: The certificate decides only t >= 2^-960 (below, products underflow).
+SMALLEST_T = 2.0 ** -960
+#: ... and only a Newton correction of at most 2^-49 t (Taylor's formula below).
+LARGEST_STEP = 2.0 ** -49
+
+
+def tangent_dd(be, seg, other, seg_split):
+    """The monotone harmonic tangent 2 seg other / (seg + other) in double-double.
+
+    ``seg`` (the segment's step, > 0, at most 2 after normalisation) and
+    ``other`` (the neighbouring step) are exact (hi, lo) differences.  A
+    neighbour above 2^110 seg is replaced by 2^110 seg (the tangent moves by
+    less than 2^-109 of itself, far inside the certificate's bound, and
+    Dekker's splitting cannot overflow).  The double approximation m is
+    corrected by (2 seg other - m S) / S with S = seg + other, the numerator
+    formed with error-free products so that its cancellation is exact: about
+    2^-100 relative accuracy.  ``seg_split = split(seg[0])`` is shared by
+    both tangents.
+    """
+    # The double-double steps (dd_add_sloppy, two_prod, quick_two_sum of
+    # pchip.doubledouble) are written out, the same operations in the same
+    # order: on Python floats the calls would cost more than the arithmetic.
+    g0, g1 = seg
+    cap = 2.0 ** 110 * g0
+    far = other[0] > cap
+    o0, o1 = be.where(far, cap, other[0]), be.where(far, 0.0, other[1])
+    s = o0 + g0                           # S = o + g (sloppy); both > 0 where m != 0
+    bb = s - o0
+    e = ((o0 - (s - bb)) + (g0 - bb)) + (o1 + g1)
+    S0 = s + e
+    S1 = e - (S0 - s)
+    inv_S = be.reciprocal_fused(S0)
+    m = 2.0 * g0 * (o0 * inv_S)
+    gh, gl = seg_split
+    p = o0 * g0                           # two_prod(o0, g0)
+    c = SPLIT * o0
+    oh = c - (c - o0)
+    ol = o0 - oh
+    e = ((oh * gh - p) + oh * gl + ol * gh) + ol * gl
+    q = m * S0                            # two_prod(m, S0)
+    c = SPLIT * m
+    mh = c - (c - m)
+    ml = m - mh
+    c = SPLIT * S0
+    sh = c - (c - S0)
+    sl = S0 - sh
+    f = ((mh * sh - q) + mh * sl + ml * sh) + ml * sl
+    cross = o0 * g1 + o1 * g0
+    numerator = (2.0 * p - q) + ((2.0 * e + 2.0 * cross) - f - m * S1)
+    correction = numerator * inv_S
+    hi = m + correction                   # quick_two_sum(m, correction)
+    lo = correction - (hi - m)
+    positive = o0 > 0
+    return be.where(positive, hi, 0.0), be.where(positive, lo, 0.0)
+
+
+def residual_dd(t, A, B, C, D):
+    """D + t (C + t (B + t A)) in double-double (Horner), as a (hi, lo) pair.
+
+    The additions are sloppy ones: their error, about 2^-104 of the terms'
+    size, is what the certificate can afford (see :func:`certify`).  The
+    double-double operations (:func:`pchip.doubledouble.dd_mul_d`, then
+    :func:`~pchip.doubledouble.dd_add_sloppy`) are written out, the same
+    operations in the same order: on Python floats the calls would cost
+    more than the arithmetic.
+    """
+    q = SPLIT * t
+    th = q - (q - t)
+    tl = t - th
+    hi, lo = A
+    for c_hi, c_lo in (B, C, D):
+        p = hi * t                                 # dd_mul_d((hi, lo), t)
+        q = SPLIT * hi
+        ah = q - (q - hi)
+        al = hi - ah
+        e = ((ah * th - p) + ah * tl + al * th) + al * tl
+        e = e + lo * t
+        hi = p + e
+        lo = e - (hi - p)
+        s = hi + c_hi                              # dd_add_sloppy((hi, lo), (c_hi, c_lo))
+        bb = s - hi
+        e = (hi - (s - bb)) + (c_hi - bb)
+        e = e + (lo + c_lo)
+        hi = s + e
+        lo = e - (hi - s)
+    return hi, lo
+
+
+def _shifted_residual(h, r_hi, r_lo, dp, half_dpp, a):
+    """r(t0 + h) = r(t0) + h (P'(t0) + h (P''(t0) / 2 + h A)), the sum by TwoSum written out."""
+    correction = h * (dp + h * (half_dpp + h * a))
+    s = r_hi + correction
+    bb = s - r_hi
+    e = (r_hi - (s - bb)) + (correction - bb)
+    return s + (e + r_lo)
+
+
+def certify(be, t0, x1, x2, m1, m2, y):
+    """A double-double Newton step from t0, and whether its result is proven nearest.
+
+    x1 < x2 (normalised, max(|x1|, |x2|) in [1/2, 1)), tangents m1, m2 as
+    (hi, lo) pairs, y normalised alike.  With A, B, C, D the cubic's
+    coefficients in double-double, the residual r(t0) = P(t0) - y is
+    evaluated once (Horner).  The Newton iterate t1 = t0 - r / P' is rounded
+    to a double; every double near t0 is t0 + h with h exact, and
+    r(t0 + h) = r(t0) + h (P'(t0) + h (P''(t0) / 2 + h A)) (Taylor's formula
+    of the cubic is exact) is evaluated with an error below 2^-97.3 of
+    M = |D| + t (|C| + t ((3 d1 + 2 |m1| + |m2|) + t (2 d1 + |m1| + |m2|))),
+    the sum of the residual's absolute terms, for |h| <= 2^-49 t + ulp / 2,
+    plus 2^-1011 for underflow or XLA's flush to zero: the budget, item by
+    item, is recomputed by :mod:`pchip._core.bound` (h P' with P' in double
+    dominates, 2^-97.7 M).  With the bound E = 2^-93 M + 2^-990 (a margin of
+    2^4 over the power of two above the relative budget, far more over the
+    absolute one), the exact residual is negative at the midpoint below t1
+    and positive at the one above when the computed ones are beyond -E and
+    E: the exact root then lies strictly between the two midpoints, so t1 is
+    the correctly rounded root.  P is increasing on [0, 1], so the signs
+    order the root against the midpoints.
+
+    Returns (t1, decided); undecided inversions go to :mod:`pchip.exact`.
+    """
+    d1 = ddm.two_sum(x2, -x1)
+    add = ddm.dd_add_sloppy
+    A = add(add(m1, m2), ddm.dd_scale(d1, -2.0))
+    B = add(add(ddm.dd_mul_d(d1, 3.0), ddm.dd_scale(m1, -2.0)), (-m2[0], -m2[1]))
+    C = m1
+    D = ddm.two_sum(x1, -y)
+    r_hi, r_lo = residual_dd(t0, A, B, C, D)
+    a, b = A[0], B[0]
+    dp = C[0] + t0 * (2.0 * b + 3.0 * a * t0)
+    half_dpp = b + 3.0 * a * t0
+
+    t1 = be.clip(t0 - be.divide(r_hi + r_lo, dp), 0.0, 1.0)
+    t1 = be.where(be.isfinite(t1), t1, t0)
+    step = t1 - t0
+    r_up = _shifted_residual(step + 0.5 * (be.nextafter(t1, 2.0) - t1), r_hi, r_lo, dp, half_dpp, a)
+    r_down = _shifted_residual(step + 0.5 * (be.nextafter(t1, -1.0) - t1), r_hi, r_lo, dp, half_dpp, a)
+    abs_m1, abs_m2, d = be.abs(m1[0]), be.abs(m2[0]), d1[0]
+    M = be.abs(D[0]) + t1 * (abs_m1 + t1 * ((3.0 * d + 2.0 * abs_m1 + abs_m2)
+                                              + t1 * (2.0 * d + abs_m1 + abs_m2)))
+    bound = BOUND_RELATIVE * M + BOUND_ABSOLUTE
+    decided = ((r_down < -bound) & ((r_up > bound) | (t1 == 1.0))
+               & (t1 >= SMALLEST_T) & (be.abs(step) <= LARGEST_STEP * t0))
+    return t1, decided
+
+
+def encode(be, t, decided, fixed, value):
+    """One array for the results and the undecided flags: t (or the convention's
+    value) where settled, -1 - t (-2 <= . <= -1; t clipped to [0, 1], NaN read as
+    0) where the exact fallback must decide, which starts from that t."""
+    start = be.where(t > 0.0, be.minimum(t, 1.0), 0.0)      # NaN -> 0
+    return be.where(fixed, value, be.where(decided, t, -1.0 - start))
+
+
+def dd_pchip_tangents(be, n0, n1, n2, n3):
+    """The two harmonic PCHIP tangents of the normalised keys, as double-double pairs."""
+    d0, d1, d2 = ddm.two_sum(n1, -n0), ddm.two_sum(n2, -n1), ddm.two_sum(n3, -n2)
+    d1_split = ddm.split(d1[0])
+    return tangent_dd(be, d1, d0, d1_split), tangent_dd(be, d1, d2, d1_split)

@@ -1,0 +1,179 @@
+"""The one certified core: its bound derived, its hard cases, and the compiled kernel's bits.
+
+* The certificate's constants come from :mod:`pchip._core.bound` (exact
+  arithmetic over the error model), not from prose.
+* ``pchip/_core/hard_cases.json`` (written by ``tests/make_hard_cases.py``
+  from the independent oracle) is answered exactly on every route: the
+  compiled ufuncs, the compiled scalar calls, interpreted NumPy and JAX.
+* The compiled kernel gives the interpreted backend's bits, ``fast`` too.
+"""
+import json
+import math
+from importlib import resources
+
+import numpy as np
+import pytest
+
+import pchip
+from pchip import CubicBezier, solver
+from pchip._core import bound, certificate, compiled
+from pchip.backend import NUMPY
+
+import oracle
+
+CASES = json.loads(resources.files("pchip._core").joinpath("hard_cases.json").read_text())
+
+
+def columns(rows):
+    values = np.array([[float.fromhex(v) for v in row] for row in rows])
+    return [values[:, i] for i in range(values.shape[1] - 1)], values[:, -1]
+
+
+def same_bits(a, b):
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return np.array_equal(a, b) or np.array_equal(np.isnan(a), np.isnan(b)) and np.array_equal(
+        a[~np.isnan(a)], b[~np.isnan(b)])
+
+
+def test_the_bound_is_derived_from_the_error_model():
+    relative, absolute = bound.derive()
+    assert certificate.BOUND_RELATIVE == relative
+    assert certificate.BOUND_ABSOLUTE >= absolute          # the code keeps more margin there
+    total, _, items = bound.budget()
+    assert max(items, key=items.get) == "h P'(t0) in double"
+    assert relative >= 16 * total
+
+
+@pytest.fixture(params=["compiled", "interpreted"])
+def route(request, monkeypatch):
+    if request.param == "interpreted":
+        monkeypatch.setattr(compiled, "AVAILABLE", False)
+    return request.param
+
+
+def test_hard_pchip_cases(route):
+    args, want = columns(CASES["pchip"])
+    assert same_bits(pchip.inverse(*args), want)
+    assert all(pchip.inverse(*(float(a[i]) for a in args)) == want[i] for i in range(0, want.size, 7))
+    fast = pchip.inverse(*args, method="fast")
+    sample = range(0, want.size, 5)
+    assert all(oracle.within_ulps(*(float(a[i]) for a in args), float(fast[i]), 8) for i in sample)
+
+
+def test_hard_hermite_cases(route):
+    args, want = columns(CASES["hermite"])
+    assert same_bits(pchip.inverse_hermite(*args), want)
+    assert all(pchip.inverse_hermite(*(float(a[i]) for a in args)) == want[i] for i in range(0, want.size, 7))
+    fast = pchip.inverse_hermite(*args, method="fast")
+    sample = range(0, want.size, 3)
+    assert all(oracle.within_ulps_hermite(*(float(a[i]) for a in args), float(fast[i]), 8) for i in sample)
+
+
+def test_hard_bezier_cases(route):
+    (p1x, p2x, x), want = columns(CASES["bezier"])
+    assert same_bits(CubicBezier(p1x, 0.0, p2x, 1.0).parameter(x), want)
+    assert all(CubicBezier(p1x[i], 0.0, p2x[i], 1.0).parameter(x[i]) == want[i] for i in range(0, want.size, 5))
+
+
+def test_hard_cases_in_jax():
+    jax = pytest.importorskip("jax")
+    import pchip.jax as pj
+    with jax.enable_x64(True):
+        args, want = columns(CASES["pchip"])
+        assert same_bits(np.asarray(pj.inverse(*args)), want)
+        args, want = columns(CASES["hermite"])
+        assert same_bits(np.asarray(pj.inverse_hermite(*args)), want)
+        (p1x, p2x, x), want = columns(CASES["bezier"])
+        assert same_bits(np.asarray(pj.bezier_parameter(p1x, p2x, x)), want)
+
+
+@pytest.mark.parametrize("method", ["fast", "accurate"])
+def test_the_compiled_kernel_gives_the_interpreted_bits(method):
+    rng = np.random.default_rng(19)
+    n = 20000
+    keys = np.sort(rng.standard_normal((n, 4)) * 10.0 ** rng.uniform(-300, 300, (n, 1)), axis=1)
+    keys[::7] = keys[::7, ::-1]                                   # decreasing segments too
+    y = keys[:, 1] + (keys[:, 2] - keys[:, 1]) * rng.random(n) ** rng.integers(1, 40, n)
+    with np.errstate(all="ignore"):
+        interpreted = solver.solve(NUMPY, *keys.T, y, method=method)
+        d = keys[:, 2] - keys[:, 1]
+        m1, m2 = d * rng.uniform(0, 3, n), d * rng.uniform(0, 3, n)
+        interpreted_h = solver.solve_hermite(NUMPY, keys[:, 1], keys[:, 2], m1, m2, y, method=method)
+    ok = np.isfinite(d)
+    assert same_bits(pchip.inverse(*keys.T, y, method=method), interpreted)
+    assert same_bits(pchip.inverse_hermite(keys[ok, 1], keys[ok, 2], m1[ok], m2[ok], y[ok], method=method),
+                     interpreted_h[ok])
+
+
+# --- the defects a new user's attack found (issue 19) --------------------------
+
+def test_fast_hermite_on_a_steep_subnormal_segment():
+    args = (-1.93e-322, -1.83e-322, 3e-323, 3e-323, -1.9e-322)
+    want = oracle.expected_hermite(*args)
+    for method in ("fast", "accurate"):
+        assert pchip.inverse_hermite(*args, method=method) == want == 0.5
+
+
+def test_the_monotone_tangent_check_is_exact():
+    d = 1.7579544029403025
+    m = 5.273863208820908                 # fl(m / d) = 3, but m > 3 d exactly
+    from fractions import Fraction
+    assert Fraction(m) > 3 * (Fraction(d / 2) - Fraction(-d / 2)) and m / d == 3.0
+    with pytest.raises(ValueError, match="at most 3 times"):
+        pchip.inverse_hermite(-d / 2, d / 2, m, m, 0.0)
+    with pytest.raises(ValueError, match="at most 3 times"):
+        pchip.inverse_hermite([-d / 2], [d / 2], [m], [m], [0.0])
+    m_ok = math.nextafter(m, 0.0)
+    while Fraction(m_ok) > 3 * Fraction(d):
+        m_ok = math.nextafter(m_ok, 0.0)
+    assert pchip.inverse_hermite(-d / 2, d / 2, m_ok, m_ok, 0.0) == 0.5
+
+
+def test_spline_refuses_tangents_that_overflow():
+    with pytest.raises(ValueError, match="overflow"):
+        pchip.Spline([-1.7e308, 0.0, 1.7e308], knots=[0.0, 1.0, 2.0])
+
+
+def test_the_default_spline_is_scale_free():
+    keys = np.array([0.0, 1.0, 3.0, 10.0, 11.0])
+    u = pchip.Spline(keys).inverse(2.5)
+    assert pchip.Spline(keys * 2.0 ** 70).inverse(2.5 * 2.0 ** 70) == u
+    assert pchip.Spline(keys * 2.0 ** -70).inverse(2.5 * 2.0 ** -70) == u
+    # the paper's absolute thresholds, on request, are not
+    paper = pchip.Spline(keys * 2.0 ** 70, paper_thresholds=True)
+    assert paper.inverse(2.5 * 2.0 ** 70) != u
+    assert pchip.Spline(keys, paper_thresholds=True).inverse(2.5) == u
+
+
+def test_jax_gradient_at_a_subnormal_and_a_nan_target():
+    jax = pytest.importorskip("jax")
+    import pchip.jax as pj
+    with jax.enable_x64(True):
+        def f(y):
+            return pj.inverse(-1.0, 0.0, 1.0, 2.0, y)
+        assert float(jax.grad(f)(1e-310)) == 1.0
+        assert math.isnan(float(jax.grad(f)(math.nan)))
+        assert float(jax.grad(f)(0.5)) == 1.0
+
+
+def test_import_pchip_does_not_load_numba_and_the_cache_names_its_sources(tmp_path):
+    import subprocess
+    import sys
+    code = ("import sys, pchip\n"
+            "print('numba' in sys.modules)\n"
+            "pchip.inverse(0.0, 1.0, 2.0, 3.0, 1.5)\n"
+            "from pchip._core import compiled\n"
+            "print('numba' in sys.modules, compiled.cache_folder().parent)\n")
+    env = dict(__import__("os").environ, PCHIP_CACHE_DIR=str(tmp_path))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+    before, after = out.stdout.splitlines()
+    assert before == "False" and after == f"True {tmp_path}"
+    (folder,) = tmp_path.glob("kernels-*")
+    assert (folder / "pchip_kernels.py").exists()
+
+
+def test_without_numba_the_interpreted_backends_answer(monkeypatch):
+    monkeypatch.setattr(compiled, "AVAILABLE", False)
+    assert pchip.inverse(0.0, 0.0, 1.0, 3.0, 0.25) == pytest.approx(0.425128, abs=1e-6)
+    assert pchip.Spline([0.0, 1.0, 4.0, 9.0]).inverse(2.21875) == 1.5
+    assert CubicBezier(0.0, 0.0, 1.0, 1.0).parameter(0.5) == 0.5
