@@ -38,7 +38,6 @@ from numpy.typing import ArrayLike
 
 from ._core import compiled
 from ._core.css import bezier_slope, bezier_x
-from .backend import NUMPY, SCALAR
 from .validation import check_unit
 from .validation import real_arrays
 
@@ -84,6 +83,8 @@ class CubicBezier:
         check_unit("p1x", arrays[0])
         check_unit("p2x", arrays[2])
         self._points = arrays       # read-only views, checked once
+        self._scalar_points = ((float(arrays[0]), float(arrays[2])) if arrays[0].ndim == 0 and arrays[2].ndim == 0
+                               else None)
 
     p1x = property(lambda self: self._points[0], doc="The first control point's x, in [0, 1].")
     p1y = property(lambda self: self._points[1], doc="The first control point's y.")
@@ -136,20 +137,11 @@ class CubicBezier:
             return pj.bezier_parameter(self.p1x, self.p2x, x)
         if backend != "numpy":
             raise ValueError(f"backend must be 'numpy' or 'jax', got {backend!r}")
+        if self._scalar_points is not None and type(x) is float and (0.0 <= x <= 1.0 or x != x):
+            return compiled.BEZIER.scalar(self._scalar_points + (x,), True)
         p1x, p2x, xa = self._inputs(x)
-        if xa.ndim == 0 and p1x.ndim == 0:
-            args = (float(p1x), float(p2x), float(xa))
-            if compiled.AVAILABLE:
-                encoded = compiled.kernels().bezier_scalar(*args, True)
-            else:
-                encoded = compiled.BEZIER.encoded(SCALAR, *args)
-            return SCALAR.host_fix(encoded, compiled.BEZIER.fix, args)
-        with np.errstate(all="ignore"):
-            if compiled.AVAILABLE:
-                encoded = compiled.BEZIER.run((p1x, p2x, xa), True)
-            else:
-                encoded = compiled.BEZIER.encoded(NUMPY, p1x, p2x, xa)
-        return NUMPY.host_fix(encoded, compiled.BEZIER.fix, (p1x, p2x, xa))
+        t = compiled.BEZIER.run((p1x, p2x, xa), True)
+        return float(t) if t.ndim == 0 else t
 
     def __call__(self, x: ArrayLike) -> float | np.ndarray:
         """y(t) at the parameter t of input progress ``x``: the eased output.

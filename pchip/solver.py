@@ -44,7 +44,6 @@ from numpy.typing import ArrayLike
 
 from . import exact
 from ._core import compiled
-from .backend import NUMPY, SCALAR
 from ._core.inversions import hermite_encoded, pchip_encoded
 from .validation import real_float, real_arrays
 
@@ -131,11 +130,18 @@ def inverse_hermite(x1: ArrayLike, x2: ArrayLike, m1: ArrayLike, m2: ArrayLike, 
     args = (x1, x2, m1, m2, y)
     scalars = [real_float(v) for v in args]
     if None not in scalars:
-        check_monotone_tangents(*scalars[:4])
-        return _scalar(compiled.HERMITE, scalars, method)
+        x1, x2, m1, m2, _ = scalars
+        for name, m in (("m1", m1), ("m2", m2)):
+            d = x2 - x1
+            # clearly inside: fl(m / d) is within 2^-52 of the exact ratio
+            if not (d != 0.0 and 0.0 <= m / d <= 3.0 * (1 - 2.0 ** -50) and math.isfinite(m)) and \
+                    not (d == 0.0 and m == 0.0):
+                check_monotone_tangents(x1, x2, m1, m2)
+        return compiled.HERMITE.scalar(scalars, method == "accurate")
     arrays = real_arrays(("x1", "x2", "m1", "m2", "y"), args)
     check_monotone_tangents(*arrays[:4])
-    return _array(compiled.HERMITE, arrays, method)
+    t = compiled.HERMITE.run(arrays, method == "accurate")
+    return float(t) if t.ndim == 0 else t
 
 
 def _tangent_is_monotone(x1, x2, m):
@@ -176,27 +182,6 @@ def check_monotone_tangents(x1, x2, m1, m2):
                 raise ValueError(f"{name} must have the sign of x2 - x1 and at most 3 times it "
                                  f"(a monotone segment); got {name} = {v!r} "
                                  f"for x2 - x1 = {dv!r}{hint}")
-
-
-def _scalar(problem, args, method):
-    """One inversion on Python floats: the compiled scalar kernel, or the interpreted one."""
-    if compiled.AVAILABLE:
-        encoded = problem.scalar(compiled.kernels())(*args, method == "accurate")
-    else:
-        encoded = problem.encoded(SCALAR, *args, method == "accurate")
-    return SCALAR.host_fix(encoded, problem.fix, args)
-
-
-def _array(problem, arrays, method):
-    """Inversions on float64 arrays that broadcast: the compiled ufunc, or interpreted NumPy."""
-    with np.errstate(all="ignore"):
-        if compiled.AVAILABLE:
-            encoded = problem.run(arrays, method == "accurate")
-        else:
-            arrays = np.broadcast_arrays(*arrays)
-            encoded = problem.encoded(NUMPY, *arrays, method == "accurate")
-        t = NUMPY.host_fix(encoded, problem.fix, arrays)
-    return float(t) if t.ndim == 0 else t
 
 
 def inverse(x0: ArrayLike, x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, y: ArrayLike, *,
@@ -244,12 +229,13 @@ def inverse(x0: ArrayLike, x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, y: Array
     >>> pchip.inverse(0.0, 1.0, 2.0, 3.0, [0.5, 1.25, 9.0])
     array([0.  , 0.25, 1.  ])
     """
-    check_method(method)
     if type(x0) is float and type(x1) is float and type(x2) is float and type(x3) is float \
-            and type(y) is float:
-        return _scalar(compiled.PCHIP, (x0, x1, x2, x3, y), method)
+            and type(y) is float and (method == "accurate" or method == "fast"):
+        return compiled.PCHIP.scalar((x0, x1, x2, x3, y), method == "accurate")
+    check_method(method)
     args = (x0, x1, x2, x3, y)
     scalars = [real_float(v) for v in args]
     if None not in scalars:
-        return _scalar(compiled.PCHIP, scalars, method)
-    return _array(compiled.PCHIP, real_arrays(("x0", "x1", "x2", "x3", "y"), args), method)
+        return compiled.PCHIP.scalar(scalars, method == "accurate")
+    t = compiled.PCHIP.run(real_arrays(("x0", "x1", "x2", "x3", "y"), args), method == "accurate")
+    return float(t) if t.ndim == 0 else t

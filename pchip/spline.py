@@ -177,6 +177,10 @@ class Spline:
         search = -keys if self._decreasing else keys
         search.flags.writeable = False
         self._tables = InverseTables(keys, search, self._m_left, self._m_right, self.knots, self._h)
+        # The compiled kernel's one argument: the tables as rows of one array (short rows padded).
+        self._packed = np.zeros((6, keys.shape[0]))
+        for row, table in zip(self._packed, self._tables):
+            row[:table.shape[0]] = table
 
     @classmethod
     def from_scipy(cls, curve):
@@ -342,25 +346,41 @@ class Spline:
                 self._device_tables = pj.device_tables(self._tables)
             return pj.spline_inverse(self._device_tables, y, method=method, log=self.log,
                                      uniform=self.uniform, decreasing=self._decreasing)
-        y = real_array("y", y)
+        if type(y) is not float:
+            y = real_array("y", y)
+            if y.ndim == 0:
+                y = float(y)
         if not compiled.AVAILABLE:
             with np.errstate(all="ignore"):
-                u = curve_inverse(NUMPY, self._tables, y, method=method, log=self.log,
+                u = curve_inverse(NUMPY, self._tables, np.asarray(y), method=method, log=self.log,
                                   uniform=self.uniform, decreasing=self._decreasing, hermite_solver=solve_hermite)
             return u if u.ndim else float(u)
+        if type(y) is float:
+            k, t, w, u = compiled.kernels().curve_scalar(self._packed, y, method == "accurate", self.log,
+                                                         self._decreasing, self.uniform)
+            if t < 0.0:
+                _, _, u = self._settle(np.array([k]), np.array([t]), np.array([w]), np.array([u]))
+                return float(u[0])
+            return u
         _, _, u = self._compiled_locate(y, method)
-        return u.reshape(y.shape) if y.ndim else float(u[0])
+        return u.reshape(y.shape)
 
     def _compiled_locate(self, y, method):
         """(k, t, u) as flat arrays, from the compiled kernel; undecided t settled exactly."""
         flat = np.ascontiguousarray(y, dtype=np.float64).reshape(-1)
-        k = np.empty(flat.shape, dtype=np.int64)
-        t, w, u = np.empty_like(flat), np.empty_like(flat), np.empty_like(flat)
-        tables = self._tables
-        compiled.kernels().curve_locate(*tables, flat, method == "accurate", self.log, self._decreasing,
-                                        self.uniform, k, t, w, u)
+        out = np.empty((4, flat.size))
+        compiled.run_loop("curve_locate", flat.size, self._packed, flat, method == "accurate", self.log,
+                          self._decreasing, self.uniform, out)
+        k, t, w, u = out
+        if (t < 0.0).any():
+            return self._settle(k.astype(np.int64), t, w, u)
+        return k, t, u
+
+    def _settle(self, k, t, w, u):
+        """The undecided t (encoded -1 - t) settled by the exact fallback, and their u."""
         todo = np.flatnonzero(t < 0)
         if todo.size:
+            tables = self._tables
             kt = k[todo]
             t[todo] = compiled.HERMITE.fix(tables.keys[kt], tables.keys[kt + 1], tables.m_left[kt],
                                            tables.m_right[kt], w[todo], -1.0 - t[todo])
@@ -380,7 +400,7 @@ class Spline:
                 return locate(NUMPY, self._tables, y, method=method, log=self.log, decreasing=self._decreasing,
                               hermite_solver=solve_hermite)
         k, t, _ = self._compiled_locate(y, method)
-        return k.reshape(y.shape), t.reshape(y.shape)
+        return k.astype(np.int64).reshape(y.shape), t.reshape(y.shape)
 
 
 def _columns(h, keys):

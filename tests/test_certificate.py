@@ -177,3 +177,12 @@ def test_without_numba_the_interpreted_backends_answer(monkeypatch):
     assert pchip.inverse(0.0, 0.0, 1.0, 3.0, 0.25) == pytest.approx(0.425128, abs=1e-6)
     assert pchip.Spline([0.0, 1.0, 4.0, 9.0]).inverse(2.21875) == 1.5
     assert CubicBezier(0.0, 0.0, 1.0, 1.0).parameter(0.5) == 0.5
+
+
+def test_a_nan_query_does_not_hide_an_undecided_one():
+    s = pchip.Spline([-2.0, 0.0, 2.0, 4.0], knots=[0.0, 1.0, 2.0, 3.0], ends="flat")
+    tie = 5e-324
+    u = s.inverse(np.array([math.nan, tie, 1.0]))
+    assert math.isnan(u[0])
+    assert u[1] == s.inverse(tie) == 1.0 + oracle.expected_hermite(0.0, 2.0, *s.inverse_tables.m_left[1:2],
+                                                                   *s.inverse_tables.m_right[1:2], tie)

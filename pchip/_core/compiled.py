@@ -17,8 +17,10 @@ fast-math), so the compiled kernel gives the interpreted one's bits
 
 * NumPy arrays are broadcast, flattened and run through one compiled loop
   over the elements (loading a compiled ``numba.vectorize`` ufunc from the
-  cache costs about 0.7 s a process, a loop 10 ms); Python floats go
-  through the compiled scalar function (no array is made).
+  cache costs about 0.7 s a process, a loop 10 ms), on every core
+  (``numba.prange``) from :data:`PARALLEL_MIN` elements on; numba's
+  ``NUMBA_NUM_THREADS`` sets how many.  Python floats go through the
+  compiled scalar function (no array is made).
 * The undecided elements (encoded -1 - t) are settled by :mod:`pchip.exact`
   afterwards, as on every backend.
 * **First use.**  ``import pchip`` does not import numba.  The first call of a
@@ -34,6 +36,7 @@ fast-math), so the compiled kernel gives the interpreted one's bits
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.util
 import os
@@ -46,9 +49,13 @@ from typing import Callable, NamedTuple
 import numpy as np
 
 from .. import exact
+from ..backend import NUMPY, SCALAR
 from . import inversions
 
-__all__ = ["AVAILABLE", "Problem", "PCHIP", "HERMITE", "BEZIER", "kernels", "cache_folder"]
+_SCALAR_KERNELS = {}
+
+__all__ = ["AVAILABLE", "PARALLEL_MIN", "Problem", "PCHIP", "HERMITE", "BEZIER", "kernels", "run_loop",
+           "cache_folder"]
 
 
 class Problem(NamedTuple):
@@ -64,22 +71,33 @@ class Problem(NamedTuple):
         """The exact fallback, :mod:`pchip.exact`'s vectorised root (looked up on each use)."""
         return getattr(exact, self.fix_name)
 
-    def scalar(self, compiled_kernels):
-        """The compiled scalar kernel ``(*args, accurate) -> encoded``."""
-        return getattr(compiled_kernels, self.name + "_scalar")
-
-    def array(self, compiled_kernels):
-        """The compiled loop ``(*flat_arrays, accurate, out)`` over 1-d float64 arrays."""
-        return getattr(compiled_kernels, f"{self.name}_array")
+    def scalar(self, args, accurate):
+        """One inversion on Python floats, settled: the compiled scalar kernel (or,
+        without numba, the interpreted scalar backend), then the exact fallback
+        where it is undecided."""
+        kernel = _SCALAR_KERNELS.get((self.name, AVAILABLE))
+        if kernel is None:
+            kernel = (getattr(kernels(), self.name + "_scalar") if AVAILABLE
+                      else functools.partial(self.encoded, SCALAR))
+            _SCALAR_KERNELS[(self.name, AVAILABLE)] = kernel
+        t = kernel(*args, accurate)
+        if t < 0.0:
+            return SCALAR.host_fix(t, self.fix, args)
+        return t
 
     def run(self, arrays, accurate):
-        """The encoded results over float64 arrays that broadcast (compiled)."""
+        """Inversions over float64 arrays that broadcast, settled (the compiled loop,
+        or interpreted NumPy without numba): an array of the broadcast shape."""
         arrays = np.broadcast_arrays(*arrays)
-        shape = arrays[0].shape
-        flat = [np.ascontiguousarray(a, dtype=np.float64).reshape(-1) for a in arrays]
-        out = np.empty(flat[0].shape)
-        self.array(kernels())(*flat, accurate, out)
-        return out.reshape(shape)
+        with np.errstate(all="ignore"):
+            if AVAILABLE:
+                flat = [np.ascontiguousarray(a, dtype=np.float64).reshape(-1) for a in arrays]
+                encoded = np.empty(flat[0].shape)
+                run_loop(self.name + "_array", encoded.size, *flat, accurate, encoded)
+                encoded = encoded.reshape(arrays[0].shape)
+            else:
+                encoded = self.encoded(NUMPY, *arrays, accurate)
+        return NUMPY.host_fix(encoded, self.fix, arrays)
 
 
 PCHIP = Problem("pchip", inversions.pchip_encoded, "pchip_roots")
@@ -102,7 +120,7 @@ _KERNELS = None
 # The entry points, compiled in a module of their own whose file lives in the
 # cache folder: numba's on-disk cache checks only the defining file's time
 # stamp, and this file's folder name is the hash of every compiled source.
-_ENTRY_SOURCE = '''
+_ENTRY_HEAD = '''
 import math
 import numba
 import numpy as np
@@ -129,36 +147,71 @@ def bezier_scalar(p1x, p2x, x, accurate):
 
 
 @numba.njit(**_JIT)
-def pchip_array(x0, x1, x2, x3, y, accurate, out):
-    for i in range(out.shape[0]):
+def _curve_element(packed, y, accurate, log, decreasing, uniform):
+    n = packed.shape[1]
+    tables = InverseTables(packed[0], packed[1], packed[2, :n - 1], packed[3, :n - 1], packed[4],
+                           packed[5, :n - 1])
+    k, w, target = segment_of(NB, tables, y, log, decreasing)
+    t = hermite_encoded(NB, tables.keys[k], tables.keys[k + 1], tables.m_left[k], tables.m_right[k], w, accurate)
+    k, t = clamp_to_range(NB, tables, k, t, w, target)
+    u = curve_parameter(NB, tables, k, t, uniform) if not t < 0.0 else math.nan
+    return k, t, w, u
+
+
+@numba.njit(**_JIT)
+def curve_scalar(packed, y, accurate, log, decreasing, uniform):
+    """(k, t, w, u) of one y: segment, its t (encoded), the target, u (NaN where t is undecided)."""
+    return _curve_element(packed, y, accurate, log, decreasing, uniform)
+'''
+
+# The loops over flat arrays, written once: serial, and over numba's threads.
+_ENTRY_LOOPS = '''
+
+@numba.njit(**_JIT{options})
+def pchip_array{suffix}(x0, x1, x2, x3, y, accurate, out):
+    for i in {loop}(out.shape[0]):
         out[i] = pchip_encoded(NB, x0[i], x1[i], x2[i], x3[i], y[i], accurate)
 
 
-@numba.njit(**_JIT)
-def hermite_array(x1, x2, m1, m2, y, accurate, out):
-    for i in range(out.shape[0]):
+@numba.njit(**_JIT{options})
+def hermite_array{suffix}(x1, x2, m1, m2, y, accurate, out):
+    for i in {loop}(out.shape[0]):
         out[i] = hermite_encoded(NB, x1[i], x2[i], m1[i], m2[i], y[i], accurate)
 
 
-@numba.njit(**_JIT)
-def bezier_array(p1x, p2x, x, accurate, out):
-    for i in range(out.shape[0]):
+@numba.njit(**_JIT{options})
+def bezier_array{suffix}(p1x, p2x, x, accurate, out):
+    for i in {loop}(out.shape[0]):
         out[i] = bezier_encoded(NB, p1x[i], p2x[i], x[i], accurate)
 
 
-@numba.njit(**_JIT)
-def curve_locate(keys, search, m_left, m_right, knots, steps, y, accurate, log, decreasing, uniform,
-                 k_out, t_out, w_out, u_out):
-    """Per element: segment search, Hermite inversion (encoded), clamping, and u
-    (NaN where t is undecided); flat float64 arrays."""
-    tables = InverseTables(keys, search, m_left, m_right, knots, steps)
-    for i in range(y.shape[0]):
-        k, w, target = segment_of(NB, tables, y[i], log, decreasing)
-        t = hermite_encoded(NB, keys[k], keys[k + 1], m_left[k], m_right[k], w, accurate)
-        k, t = clamp_to_range(NB, tables, k, t, w, target)
-        k_out[i], t_out[i], w_out[i] = k, t, w
-        u_out[i] = curve_parameter(NB, tables, k, t, uniform) if not t < 0.0 else math.nan
+@numba.njit(**_JIT{options})
+def curve_locate{suffix}(packed, y, accurate, log, decreasing, uniform, out):
+    for i in {loop}(y.shape[0]):
+        k, t, w, u = _curve_element(packed, y[i], accurate, log, decreasing, uniform)
+        out[0, i], out[1, i], out[2, i], out[3, i] = k, t, w, u
 '''
+
+_ENTRY_SOURCE = (_ENTRY_HEAD + _ENTRY_LOOPS.format(options="", suffix="", loop="range")
+                 + _ENTRY_LOOPS.format(options=", parallel=True", suffix="_parallel", loop="numba.prange"))
+
+#: Arrays of at least this many elements run over numba's threads (one per core).
+PARALLEL_MIN = 16384
+# numba's default threading layer ("workqueue") must not be entered by two
+# threads at once: a caller that finds it busy runs the serial loop instead.
+_PARALLEL_LOCK = threading.Lock()
+
+
+def run_loop(name, size, *args):
+    """Run the compiled loop ``name`` (e.g. ``"pchip_array"``) over ``size`` elements,
+    on every core when the array is large and no other thread is using them."""
+    compiled_kernels = kernels()
+    if size >= PARALLEL_MIN and _PARALLEL_LOCK.acquire(blocking=False):
+        try:
+            return getattr(compiled_kernels, name + "_parallel")(*args)
+        finally:
+            _PARALLEL_LOCK.release()
+    return getattr(compiled_kernels, name)(*args)
 
 
 def _sources_digest():
