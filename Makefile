@@ -1,8 +1,17 @@
-# make reproduce : every figure and table of the paper (results/, figures/, README's block)
-# make test      : the test suite (notebooks included)
-# make verify    : regenerate everything into build/verify and compare with what is committed
-# make book      : execute every notebook and render them, README.md and results/*.md as HTML (build/book/html)
-# make book-check: the same book (built if out of date) loaded page by page in headless chromium
+# `make help` lists the targets (the lines starting "## " below).
+## quick       the whole reproduction at small scale into build/quick/ (then open build/quick/results/REPORT.md)
+## book        execute every notebook and render them, README.md, docs/ and results/*.md as HTML (build/book/html)
+## test        the test suite (notebooks and the book included)
+## reproduce   every figure and table of the paper: results/, figures/, README's generated block
+## verify      regenerate everything into build/verify/ and compare with what is committed
+## figures     redraw Figures 1-6 only into figures/ (a figure within its tolerance of the committed one is kept)
+## readme      rewrite README.md's generated block from results/
+## book-check  the book (built if out of date) loaded page by page in headless chromium
+## benchmark   benchmarks/run.py on this CPU and as a CPU without AVX-512 (benchmarks/results/)
+## mutation    mutation testing of the certificate (about half an hour)
+## lock        re-resolve requirements.lock from pyproject.toml's ranges
+## clean       remove .venv, build/ and the test caches
+## help        this list
 # They create .venv with `python3 -m venv` and install the exact versions of
 # requirements.lock (the ones that made the committed results) when needed.
 PYTHON ?= python3
@@ -10,7 +19,10 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: reproduce quick test verify readme figures benchmark mutation lock clean book book-check
+.PHONY: help reproduce quick test verify readme figures benchmark mutation lock clean book book-check
+
+help:
+	@sed -n 's/^## /make /p' $(firstword $(MAKEFILE_LIST))
 
 PIP := $(BIN)/python -m pip --disable-pip-version-check
 
@@ -76,7 +88,7 @@ mutation: $(STAMP)
 # installs Debian's chromium (apt-get, as root) when it is missing.
 BOOK        := build/book
 BOOK_STAMP  := $(BOOK)/.built
-BOOK_INPUTS := README.md $(wildcard notebooks/*.ipynb results/*.md results/*.json figures/* book/*.py book/extra/*) \
+BOOK_INPUTS := README.md $(wildcard docs/*.md benchmarks/results/*.txt notebooks/*.ipynb results/*.md results/*.json figures/* book/*.py book/extra/*) \
 	$(shell find pchip -name '*.py' -o -name '*.json' -o -name '*.mplstyle' -o -name '*.cpp')
 CHROMIUM    ?= chromium
 

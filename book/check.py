@@ -50,6 +50,8 @@ REMOTE = ("http:", "https:", "//")
 def expected_pages(root=ROOT):
     """{page (relative to the HTML folder): its source file} for every page the book must have."""
     pages = {"README.html": root / "README.md"}
+    for md in sorted((root / "docs").glob("*.md")):
+        pages[f"docs/{md.stem}.html"] = md
     for nb in sorted((root / "notebooks").glob("*.ipynb")):
         pages[f"notebooks/{nb.stem}.html"] = nb
     for md in sorted((root / "results").glob("*.md")):

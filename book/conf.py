@@ -32,11 +32,26 @@ release = version = _project["version"]
 extensions = ["myst_nb", "sphinx.ext.mathjax", "sphinx-mathjax-offline"]
 
 root_doc = "README"
-# Pages: the README, every notebook (a new one is picked up by the glob), the reports.
-include_patterns = ["README.md", "notebooks/*.ipynb", "results/*.md"]
+# Pages: the README, the details behind it (docs/), every notebook (a new one is picked up
+# by the glob), the reports.
+include_patterns = ["README.md", "docs/*.md", "notebooks/*.ipynb", "results/*.md"]
 exclude_patterns = [".venv", "build", ".git", "mutants", ".hypothesis", ".pytest_cache",
                     "**/.ipynb_checkpoints"]
 TOCTREE = """
+
+```{toctree}
+:hidden:
+:caption: Details
+
+docs/solver
+docs/speed
+docs/solvers-in-use
+docs/reproducibility
+docs/camera
+docs/scale-out
+docs/layout
+docs/book
+```
 
 ```{toctree}
 :hidden:

@@ -82,7 +82,7 @@ def positive_float(text):
 def _reproduce(args):
     from .study import reproduce
     scale = "quick" if args.quick else "full"
-    for path in reproduce.run(scale, args.out, progress=not args.no_progress):
+    for path in reproduce.run(scale, args.out, progress=not args.no_progress and sys.stderr.isatty()):
         print(path)
 
 
@@ -93,17 +93,19 @@ def _report(args):
 
 
 def _figures(args):
-    from .study import figures, paths
-    out = paths.figures(paths.DEFAULT_OUT if args.out is None else args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    for path in figures.write_all(out):
+    from .study import reproduce
+    written = reproduce.figures_only(args.out)
+    for path in written:
         print(path)
+    if not written:
+        print("every figure matches the one already there (within its tolerance): nothing written",
+              file=sys.stderr)
 
 
 def _verify(args):
     from .study import verify
     rows = verify.check(args.committed, args.fresh or args.out, regenerate=args.fresh is None,
-                        progress=not args.no_progress)
+                        progress=not args.no_progress and sys.stderr.isatty())
     print(verify.render_table(rows))
     if any(r[2] in verify.FAILING for r in rows):
         raise _Failed()

@@ -12,31 +12,14 @@ def _normalise(spec):
     return name.lower(), spec[len(name):]
 
 
-def test_environment_yml_matches_pyproject():
-    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
-    extras = project["optional-dependencies"]
-    wanted = {_normalise(s) for s in project["dependencies"] + extras["study"] + extras["test"]}
-    # The jax and symbolic extras are parts of the study extra.
-    assert set(extras["jax"]) | set(extras["symbolic"]) <= set(extras["study"])
-    conda = set()
-    in_pip = in_dependencies = False
-    for line in (ROOT / "environment.yml").read_text().splitlines():
-        stripped = line.split("#")[0].strip()
-        if stripped == "dependencies:":
-            in_dependencies = True
-            continue
-        if not in_dependencies:
-            continue
-        if stripped == "- pip:":
-            in_pip = True
-            continue
-        if in_pip or not stripped.startswith("- "):
-            continue
-        name, version = _normalise(stripped[2:])
-        if name not in ("python", "pip"):
-            conda.add((name, version))
-    assert conda == wanted
-    assert '-e ".[study,test]"' in (ROOT / "environment.yml").read_text().split("pip:")[-1]
+def test_environment_yml_installs_the_lock():
+    """The conda route installs what `make` installs: requirements.lock's exact versions."""
+    text = (ROOT / "environment.yml").read_text()
+    pip_lines = [line.split("#")[0].strip() for line in text.split("- pip:")[-1].splitlines()]
+    assert "- -r requirements.lock" in pip_lines and "- --no-deps -e ." in pip_lines
+    conda = [line.strip() for line in text.split("- pip:")[0].split("dependencies:")[-1].splitlines()
+             if line.strip().startswith("- ")]
+    assert conda == ["- python=3.11", "- pip"]
 
 
 def test_ci_runs_make_test():

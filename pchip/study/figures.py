@@ -26,6 +26,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker as mticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ..hermite import hermite, hermite_derivative  # noqa: E402
@@ -183,7 +184,9 @@ def _zoom_figure(x_keys, y_keys, dotted, dotted_label, points, title, figsize=(7
             speed = np.gradient(logy, x)
             data["speed"][name] = speed
             ax.plot(x, y, style, color=colour, label=name, linewidth=1.6 if style == ":" else 1.3)
-            ax2.plot(x, speed, style, color=colour, label=name, linewidth=1.6 if style == ":" else 1.3)
+            # a dotted line on near-vertical spikes reads as a picket fence: thin and solid here
+            ax2.plot(x, speed, "-", color=colour, label=name, linewidth=0.7 if style == ":" else 1.3,
+                     alpha=0.8 if style == ":" else 1.0)
         ax.plot(x_keys, y_keys, "o", color="black", markerfacecolor="white", markeredgewidth=0.9,
                 zorder=3, label="breakpoints")
         ax.set_yscale("log")
@@ -292,22 +295,27 @@ def ulp_histogram(splits):
     The vertical line at 0.5 ulp separates the correctly rounded results.
     """
     with plt.style.context(STYLE):
-        fig, axes = plt.subplots(1, len(splits), figsize=(7.0, 2.6), sharey=True, layout="constrained")
+        fig, axes = plt.subplots(1, len(splits), figsize=(7.0, 3.0), sharey=True, layout="constrained")
         for ax, (dist, split) in zip(np.atleast_1d(axes), splits.items()):
+            # the 0.5-ulp line first and light, so that no curve hides behind it
+            ax.axvline(0.5, color="0.55", linewidth=0.6, linestyle="--", zorder=0)
             for m, (colour, style) in METHOD_STYLES.items():
                 ulps = np.sort(split["arrays"][m])
                 frac = 1.0 - np.arange(ulps.size) / ulps.size
                 ax.step(np.maximum(ulps, ULP_FLOOR), frac, style, color=colour, where="post",
-                        label=f"{METHOD_LABELS[m]} (max {ulps[-1]:.3g} ulp)", linewidth=1.4)
-            ax.axvline(0.5, color="black", linewidth=0.6)   # correctly rounded at or left of it
+                        label=f"{METHOD_LABELS[m]}, max {ulps[-1]:.3g} ulp" if dist == next(iter(splits)) else None,
+                        linewidth=1.4)
             ax.set_xscale("log")
             ax.set_yscale("log")
             ax.set_xlim(ULP_FLOOR, None)
             ax.set_title(f"{dist} inputs ({split['samples']} cases)")
-            ax.set_xlabel(r"error $|t - t^*|$ in ulps of $t^*$ (line: 0.5 ulp; below $10^{-3}$ drawn at $10^{-3}$)")
         np.atleast_1d(axes)[0].set_ylabel("fraction of cases with error >= x")
-        for ax in np.atleast_1d(axes):
-            ax.legend(loc="upper right", fontsize=6)
+        fig.supxlabel(r"error $|t - t^*|$ in ulps of $t^*$ (dashed: 0.5 ulp; below $10^{-3}$ drawn at $10^{-3}$)",
+                      fontsize=7)
+        maxima = "; ".join(f"{dist}: " + ", ".join(f"{METHOD_LABELS[m].split(': ')[-1]} {np.max(s['arrays'][m]):.3g}"
+                                                   for m in METHOD_STYLES) for dist, s in splits.items())
+        fig.legend(loc="outside lower center", fontsize=6, ncol=2,
+                   title=f"largest errors in ulps, {maxima}" if len(splits) > 1 else None, title_fontsize=5.5)
     return fig
 
 
@@ -322,8 +330,12 @@ def error_vs_conditioning(splits, distribution="unordered"):
             ax.loglog(cond, err, ".", color=colour, markersize=1.5, alpha=0.5, rasterized=True)
             ax.axhline(1.0, color="black", linewidth=0.6)
             ax.set_title(METHOD_LABELS[m])
-            ax.set_xlabel("ulp condition number")
+            ax.xaxis.set_major_locator(mticker.LogLocator(base=10.0, numticks=4))
+            ax.xaxis.set_minor_locator(mticker.NullLocator())
+            ax.yaxis.set_minor_locator(mticker.NullLocator())
         axes[0].set_ylabel("error in ulps (0 drawn at 0.1)")
+        fig.supxlabel("condition number in ulps: how many ulps of t one ulp of y moves the exact root, "
+                      "ulp(y) / (P'(t*) ulp(t*))", fontsize=7)
     return fig
 
 
@@ -355,13 +367,16 @@ def solvers_in_use(rows):
                 ax.plot(v[2], y, ">" if values[2] > hi else "x", color=colour, markersize=4,
                         label=f"{s}: max" if k == 0 else None)
                 if r["failures_pct"] > 0:
-                    ax.annotate(f"{r['failures_pct']:.1f} % fail", (hi, y), xytext=(3, 0), fontsize=5.5,
-                                textcoords="offset points", va="center", color=colour, annotation_clip=False)
+                    ax.annotate(f"{r['failures_pct']:.1f} % fail", (hi, y), xytext=(6, 0), fontsize=5.5,
+                                textcoords="offset points", va="center", color=colour)
         ax.axvline(0.5, color="black", linewidth=0.6)
         ax.axvline(1.0, color="black", linewidth=0.6, linestyle=":")
         ax.set_xscale("log")
-        ax.set_xlim(lo, hi)
-        ax.set_yticks(range(len(names)), names, fontsize=6.5)
+        # room right of 1e18 for the off-scale markers and the failure shares, inside the axes
+        ax.set_xlim(lo, hi * 1e5)
+        ax.set_xticks([10.0 ** k for k in range(-2, 19, 3)])
+        ax.xaxis.set_minor_locator(mticker.NullLocator())
+        ax.axvspan(hi, hi * 1e5, color="0.95", zorder=0)
         ax.set_ylim(len(names) - 0.5, -0.5)
         ax.set_xlabel(r"error $|t - t^*|$ in ulps of $t^*$ (lines: 0.5 and 1 ulp; clipped to the axis, "
                       r"$\triangleright$ beyond it)")

@@ -15,7 +15,7 @@ from .experiments import PAPER, THRESHOLDS
 
 __all__ = ["ROOT_TOLERANCE", "T3_TOLERANCE", "TIMING_TOLERANCE", "ENRICHMENT", "count_verdict", "roots_agree",
            "timing_agrees", "hypothesis_verdict", "ranked_hypotheses", "fig4_answer", "render", "render_machine",
-           "readme_summary", "replace_block", "solver_table"]
+           "readme_summary", "replace_block", "solver_table", "failing_solvers"]
 
 #: Root-selection percentages agree within the rounding of the paper's
 #: printed values: t1 and t2 are integers (4 / 96, 44 / 56), t3 has one
@@ -536,11 +536,23 @@ def _solvers_section(study, rel):
     ])
 
 
+def failing_solvers(rows):
+    """[(solver, "x % of set, ..."), ...]: every solver that fails (no root, NaN, t outside [0, 1])
+    in some set, with its failure shares; ``rows``: {set: {solver: row}}."""
+    sets = list(rows)
+    names = [n for n in rows[sets[0]] if not n.startswith("floor")]
+    return [(n, ", ".join(f"{rows[s][n]['failures_pct']:.2f} % of {s}" for s in sets if rows[s][n]["failures_pct"]))
+            for n in names if any(rows[s][n]["failures_pct"] for s in sets)]
+
+
 def _solvers_machine_section(entry):
     if entry is None:
         return "## The solvers in use\n\nNot measured in this run."
     tables = [f"**{s} inputs** ({next(iter(r.values()))['cases']} cases):\n\n" + solver_table(r)
               for s, r in entry["rows"].items()]
+    failing = failing_solvers(entry["rows"])
+    tables.insert(0, "Failing on this machine (no root, NaN or t outside [0, 1]): "
+                  + ("; ".join(f"`{n}` ({shares})" for n, shares in failing) if failing else "none") + ".")
     t = entry["timing"]
     time_rows = [[name, _fmt(v["ns"], 1), v["how"]] for name, v in t["solvers"].items()]
     return "\n\n".join([
@@ -618,7 +630,10 @@ def render(data, zoom, figures_dir, results_dir):
             + (", ".join(n for n in data["solvers_in_use"]["portable"]["random"]
                          if not n.startswith("floor") and all(
                              r[n]["correctly_rounded_pct"] == 100.0 for r in data["solvers_in_use"]["portable"].values()))
-               or "none") + "." if "solvers_in_use" in data else "- The solvers in use: not measured in this run.",
+               or "none") + "; returning no root or a root outside [0, 1]: "
+            + ("; ".join(f"{n} ({shares} cases)" for n, shares in failing_solvers(data["solvers_in_use"]["portable"]))
+               or "none") + "; the LAPACK rows (machine rows) in [machine.md](machine.md)."
+            if "solvers_in_use" in data else "- The solvers in use: not measured in this run.",
             "- Figures 1-6: reconstructed from the captions; each caption's claim is tested on the plotted data "
             "(`tests/test_figures.py`).",
             "- Unexplained: " + ("; ".join(unexplained) if unexplained else "nothing") + ".",
@@ -772,14 +787,15 @@ def _solvers_readme_line(study):
     sets = list(rows)
     names = [n for n in rows[sets[0]] if not n.startswith("floor")]
     exact = [n for n in names if all(rows[s][n]["correctly_rounded_pct"] == 100.0 for s in sets)]
-    failing = [n for n in names if any(rows[s][n]["failures_pct"] for s in sets)]
+    failing = failing_solvers(rows)
     browser = rows["random"]["Chromium gfx::CubicBezier, eps 1e-7"]
     return (f"* **The solvers in use** ({study['cases_per_set']} cases in each of {len(sets)} sets, report section 8): "
             "correctly rounded in every case: " + (", ".join(f"`{n}`" for n in exact) or "none") + "; Chromium's "
             f"`gfx::CubicBezier` at its default tolerance has a median error of {_ulps(browser['median_ulps'])} "
-            "ulps on random inputs; " + (", ".join(f"`{n}`" for n in failing) if failing else "no solver")
-            + (" sometimes returns" if len(failing) == 1 else " sometimes return")
-            + " no root or a root outside [0, 1].")
+            "ulps on random inputs. Returning no root or a root outside [0, 1]: "
+            + ("; ".join(f"`{n}` ({shares} cases)" for n, shares in failing) if failing else "no solver")
+            + ". The two rows that call LAPACK (`numpy.roots`, SciPy's `CubicHermiteSpline.solve`) depend on the "
+            "machine: their failures are listed in `results/machine.md` (solvers in use).")
 
 
 def replace_block(text, name, body, source="the text"):

@@ -35,7 +35,7 @@ from . import camera_figures, compare, experiments, figures, paths, platform_rec
 from . import publish
 from .publish import write_json, write_text
 
-__all__ = ["SCALES", "SEED", "CAMERA_EXAMPLES", "section3", "machine_rows", "camera_figures_to", "run",
+__all__ = ["SCALES", "SEED", "CAMERA_EXAMPLES", "section3", "machine_rows", "camera_figures_to", "figures_only", "run",
            "render_report", "render_readme"]
 
 #: Sample sizes: the paper's scale, and a quick run (< 90 s on 2 cores).
@@ -140,6 +140,23 @@ def _publish(stage, out):
                 target.unlink(missing_ok=True)
         raise
     return [target for target, _ in done]
+
+
+def figures_only(out=None, progress=False):
+    """Figures 1-6 under ``out`` (its ``figures/``), through the same staging and the same
+    rule as :func:`run`: a committed figure within the tolerance of the fresh one is kept,
+    so a machine whose libm moves a few pixels leaves the tree as it was.  Returns the
+    paths written."""
+    out = Path(paths.DEFAULT_OUT if out is None else out)
+    out.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(prefix=".figures-", dir=out))
+    try:
+        figures_dir = paths.figures(stage)
+        figures_dir.mkdir()
+        figures.write_all(figures_dir, progress=progress)
+        return _publish(stage, out)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
 
 
 def run(scale="full", out=None, progress=True):

@@ -1,0 +1,73 @@
+"""The README as a newcomer reads it: its Python blocks run as written, its length, its commands.
+
+Every ```python block of README.md and docs/*.md that holds ``>>>`` lines is
+run as a doctest (its printed values must match), from an empty folder
+outside the checkout, so nothing relies on the repository root.
+"""
+import doctest
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PAGES = [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md"))
+
+
+def python_blocks(path):
+    return re.findall(r"```python\n(.*?)```", path.read_text(), flags=re.S)
+
+
+@pytest.mark.parametrize("path", PAGES, ids=lambda p: p.name)
+def test_the_python_blocks_run_as_written(path, tmp_path):
+    blocks = python_blocks(path)
+    for i, block in enumerate(blocks):
+        if ">>>" in block:
+            code = ("import doctest, sys\n"
+                    f"test = doctest.DocTestParser().get_doctest({block!r}, {{}}, 'block {i}', None, 0)\n"
+                    "runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)\n"
+                    "runner.run(test)\n"
+                    "sys.exit(1 if runner.failures else 0)\n")
+        else:
+            code = block
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path)
+        assert out.returncode == 0, f"{path.name}, python block {i}:\n{out.stdout}\n{out.stderr}"
+    if path.name == "README.md":
+        assert blocks and ">>>" in blocks[0]        # the runnable example comes first
+
+
+def test_the_readme_is_short_and_leads_with_usage():
+    text = (ROOT / "README.md").read_text()
+    assert len(text.splitlines()) <= 250
+    headings = [line for line in text.splitlines() if line.startswith("## ")]
+    assert headings[:3] == ["## Five lines", "## Prerequisites", "## Quick start"]
+    quick = text[text.index("## Quick start"):text.index("## What reproduces")]
+    order = [quick.index(f"make {t}") for t in ("quick", "book", "test", "reproduce", "help")]
+    assert order == sorted(order)
+    assert "build/quick/results/REPORT.md" in quick and ".venv/bin/python -m pchip" in quick
+    assert "g++" in text
+
+
+def test_every_notebook_is_listed():
+    text = (ROOT / "README.md").read_text()
+    for nb in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        assert f"(notebooks/{nb.name})" in text, nb.name
+
+
+def test_every_make_target_is_in_make_help():
+    makefile = (ROOT / "Makefile").read_text()
+    phony = makefile.split(".PHONY:")[1].splitlines()[0].split()
+    helped = re.findall(r"^## (\S+)", makefile, flags=re.M)
+    assert sorted(phony) == sorted(helped)
+    out = subprocess.run(["make", "-s", "help"], capture_output=True, text=True, cwd=ROOT, check=True)
+    assert all(f"make {t}" in out.stdout for t in phony)
+
+
+def test_docs_links_resolve():
+    for page in [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md")):
+        for target in re.findall(r"\]\(([^)\s#]+)(?:#[^)]*)?\)", page.read_text()):
+            if target.startswith(("http:", "https:", "mailto:")):
+                continue
+            assert (page.parent / target).exists(), f"{page.name} links to a missing {target}"
