@@ -295,27 +295,28 @@ def ulp_histogram(splits):
     The vertical line at 0.5 ulp separates the correctly rounded results.
     """
     with plt.style.context(STYLE):
-        fig, axes = plt.subplots(1, len(splits), figsize=(7.0, 3.0), sharey=True, layout="constrained")
-        for ax, (dist, split) in zip(np.atleast_1d(axes), splits.items()):
+        fig, axes = plt.subplots(1, len(splits), figsize=(7.0, 2.9), sharey=True, layout="constrained")
+        for k, (ax, (dist, split)) in enumerate(zip(np.atleast_1d(axes), splits.items())):
             # the 0.5-ulp line first and light, so that no curve hides behind it
             ax.axvline(0.5, color="0.55", linewidth=0.6, linestyle="--", zorder=0)
+            largest = []
             for m, (colour, style) in METHOD_STYLES.items():
                 ulps = np.sort(split["arrays"][m])
                 frac = 1.0 - np.arange(ulps.size) / ulps.size
                 ax.step(np.maximum(ulps, ULP_FLOOR), frac, style, color=colour, where="post",
-                        label=f"{METHOD_LABELS[m]}, max {ulps[-1]:.3g} ulp" if dist == next(iter(splits)) else None,
-                        linewidth=1.4)
+                        label=METHOD_LABELS[m] if k == 0 else None, linewidth=1.4)
+                largest.append(f"{METHOD_LABELS[m].split(': ')[-1]}: {ulps[-1]:.3g}")
+            ax.text(0.03, 0.04, "largest error (ulps)\n" + "\n".join(largest), transform=ax.transAxes,
+                    fontsize=5.5, va="bottom", ha="left")
             ax.set_xscale("log")
             ax.set_yscale("log")
             ax.set_xlim(ULP_FLOOR, None)
             ax.set_title(f"{dist} inputs ({split['samples']} cases)")
+            ax.set_xlabel(r"error $|t - t^*|$ in ulps of $t^*$")
         np.atleast_1d(axes)[0].set_ylabel("fraction of cases with error >= x")
-        fig.supxlabel(r"error $|t - t^*|$ in ulps of $t^*$ (dashed: 0.5 ulp; below $10^{-3}$ drawn at $10^{-3}$)",
-                      fontsize=7)
-        maxima = "; ".join(f"{dist}: " + ", ".join(f"{METHOD_LABELS[m].split(': ')[-1]} {np.max(s['arrays'][m]):.3g}"
-                                                   for m in METHOD_STYLES) for dist, s in splits.items())
-        fig.legend(loc="outside lower center", fontsize=6, ncol=2,
-                   title=f"largest errors in ulps, {maxima}" if len(splits) > 1 else None, title_fontsize=5.5)
+        fig.legend(loc="outside lower center", fontsize=6, ncol=4,
+                   title=r"dashed: 0.5 ulp (correctly rounded at or left of it); errors below $10^{-3}$ "
+                         r"drawn at $10^{-3}$", title_fontsize=5.5)
     return fig
 
 
@@ -373,10 +374,11 @@ def solvers_in_use(rows):
         ax.axvline(1.0, color="black", linewidth=0.6, linestyle=":")
         ax.set_xscale("log")
         # room right of 1e18 for the off-scale markers and the failure shares, inside the axes
-        ax.set_xlim(lo, hi * 1e5)
-        ax.set_xticks([10.0 ** k for k in range(-2, 19, 3)])
+        ax.set_xlim(lo, hi * 1e4)
+        ax.set_xticks([10.0 ** k for k in range(-2, 19, 4)])
         ax.xaxis.set_minor_locator(mticker.NullLocator())
-        ax.axvspan(hi, hi * 1e5, color="0.95", zorder=0)
+        ax.axvspan(hi, hi * 1e4, color="0.95", zorder=0)
+        ax.set_yticks(range(len(names)), names, fontsize=6.5)
         ax.set_ylim(len(names) - 0.5, -0.5)
         ax.set_xlabel(r"error $|t - t^*|$ in ulps of $t^*$ (lines: 0.5 and 1 ulp; clipped to the axis, "
                       r"$\triangleright$ beyond it)")
