@@ -61,7 +61,7 @@ lock:
 # AVX-512 (NumPy's dispatch and XLA's instruction set capped at AVX2).
 benchmark: $(STAMP)
 	$(BIN)/python benchmarks/run.py --out benchmarks/results/this-cpu.txt
-	NPY_DISABLE_CPU_FEATURES="X86_V4 AVX512_ICL AVX512_SPR" XLA_FLAGS=--xla_cpu_max_isa=AVX2 \
+	NPY_DISABLE_CPU_FEATURES="X86_V4 AVX512_ICL AVX512_SPR" XLA_FLAGS=--xla_cpu_max_isa=AVX2 NUMBA_CPU_NAME=haswell \
 		$(BIN)/python benchmarks/run.py --out benchmarks/results/without-avx512.txt
 
 # Mutation testing of the certificate, the candidates' rescaling and the Hermite code

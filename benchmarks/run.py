@@ -26,7 +26,9 @@ Timings are medians of interleaved repeats (rows compared with each other
 take turns, so that drift on a shared machine affects them alike).  This is
 a benchmark, not a test: nothing here runs in ``make test``.  For the row
 "without AVX-512" run it under ``NPY_DISABLE_CPU_FEATURES="X86_V4 AVX512_ICL
-AVX512_SPR" XLA_FLAGS=--xla_cpu_max_isa=AVX2`` (``make benchmark`` does both).
+AVX512_SPR" XLA_FLAGS=--xla_cpu_max_isa=AVX2 NUMBA_CPU_NAME=haswell`` (NumPy's
+dispatch, XLA's and numba's code generation all capped at AVX2; ``make
+benchmark`` does both).
 """
 from __future__ import annotations
 
@@ -183,7 +185,8 @@ def main(argv=None):
     width = max(len(k) for k in rows) + 2
     lines = [f"machine: {describe()['cpu']}, {os.cpu_count()} cores; numpy {np.__version__}, jax {jax.__version__}; "
              f"NPY_DISABLE_CPU_FEATURES={os.environ.get('NPY_DISABLE_CPU_FEATURES', '')!r} "
-             f"XLA_FLAGS={os.environ.get('XLA_FLAGS', '')!r}; compiled kernel: "
+             f"XLA_FLAGS={os.environ.get('XLA_FLAGS', '')!r} NUMBA_CPU_NAME={os.environ.get('NUMBA_CPU_NAME', '')!r}; "
+             "compiled kernel: "
              f"{'numba' if compiled_kernel.AVAILABLE else 'none (interpreted)'}",
              f"{n} elements per array row, {repeats} interleaved repeats (medians)", "",
              f"{'':{width}}  ns per inversion (per call for 'one call')"]

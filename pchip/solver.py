@@ -126,17 +126,21 @@ def inverse_hermite(x1: ArrayLike, x2: ArrayLike, m1: ArrayLike, m2: ArrayLike, 
     >>> pchip.inverse_hermite(0.0, 1.0, 0.0, 3.0, [0.0, 1.0])
     array([0., 1.])
     """
-    check_method(method)
     args = (x1, x2, m1, m2, y)
-    scalars = [real_float(v) for v in args]
+    if type(x1) is float and type(x2) is float and type(m1) is float and type(m2) is float \
+            and type(y) is float and (method == "accurate" or method == "fast"):
+        scalars = args
+    else:
+        check_method(method)
+        scalars = [real_float(v) for v in args]
     if None not in scalars:
         x1, x2, m1, m2, _ = scalars
-        for name, m in (("m1", m1), ("m2", m2)):
-            d = x2 - x1
-            # clearly inside: fl(m / d) is within 2^-52 of the exact ratio
-            if not (d != 0.0 and 0.0 <= m / d <= 3.0 * (1 - 2.0 ** -50) and math.isfinite(m)) and \
-                    not (d == 0.0 and m == 0.0):
-                check_monotone_tangents(x1, x2, m1, m2)
+        d = x2 - x1
+        # clearly inside: fl(m / d) is within 2^-52 of the exact ratio (NaN goes to the full check)
+        limit = 3.0 * (1 - 2.0 ** -50) * d
+        if not ((0.0 <= m1 <= limit and 0.0 <= m2 <= limit) or (limit <= m1 <= 0.0 and limit <= m2 <= 0.0)) \
+                or d == 0.0 or not -math.inf < d < math.inf:
+            check_monotone_tangents(x1, x2, m1, m2)
         return compiled.HERMITE.scalar(scalars, method == "accurate")
     arrays = real_arrays(("x1", "x2", "m1", "m2", "y"), args)
     check_monotone_tangents(*arrays[:4])

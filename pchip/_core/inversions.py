@@ -80,12 +80,14 @@ def hermite_encoded(be, x1, x2, m1, m2, y, accurate):
         return value
     if accurate:
         return _hermite_accurate(be, x1, x2, m1, m2, y, fixed, value)
-    t = be.where(fixed, value, fast_hermite(be, x1, x2, m1, m2, y, FAST_ITERATIONS, True))
     # The ratios of the rescaled values: neither overflow nor the halving of
     # subnormals (nor XLA's flush to zero) can hide a steep tangent.
     (k1, k2, km1, km2, _), _ = be.rescale(x1, x2, m1, m2, y)
     span = be.abs(k2 - k1)
     steep = (be.abs(km1) > 2.0 * span) | (be.abs(km2) > 2.0 * span)
+    if be.every(steep):                 # (compiled: this element) the fast candidate would be discarded
+        return _hermite_accurate(be, x1, x2, m1, m2, y, fixed, value)
+    t = be.where(fixed, value, fast_hermite(be, x1, x2, m1, m2, y, FAST_ITERATIONS, True))
     if be.some(steep):
         t = be.where(steep, _hermite_accurate(be, x1, x2, m1, m2, y, fixed, value), t)
     return t
