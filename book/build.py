@@ -8,6 +8,7 @@ warning (a broken link, a missing image) an error, reported all at once, and
 a cell that raises stops the build; ``-T`` prints that cell and its traceback.  ``OUT/html`` is emptied first, so a removed notebook
 leaves no stale page behind.  No network is used.
 """
+import os
 import shutil
 import subprocess
 import sys
@@ -30,7 +31,14 @@ def build(out=DEFAULT_OUT, quiet=False, source=ROOT, **run_options):
     subprocess.run: ``check=True`` raises on failure, ``capture_output=True`` keeps the log)."""
     out = Path(out)
     shutil.rmtree(out / "html", ignore_errors=True)
-    return subprocess.run(command(out, quiet, source), cwd=source, **run_options)
+    # The notebooks' kernels warn, one line each, that a local TCP kernel is not
+    # encrypted: a kernel profile of the build's own keeps only their errors.
+    profile = out / "ipython" / "profile_default"
+    profile.mkdir(parents=True, exist_ok=True)
+    (profile / "ipython_kernel_config.py").write_text('c.IPKernelApp.log_level = "ERROR"\n')
+    env = {**os.environ, "IPYTHONDIR": str((out / "ipython").resolve())}
+    return subprocess.run(command(out, quiet, source), cwd=source, env={**env, **run_options.pop("env", {})},
+                          **run_options)
 
 
 #: What the notebooks read: the results of `make reproduce`.
