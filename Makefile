@@ -65,8 +65,8 @@ benchmark: $(STAMP)
 		$(BIN)/python benchmarks/run.py --out benchmarks/results/without-avx512.txt
 
 # Mutation testing of the certificate, the candidates' rescaling and the Hermite code
-# (slow, about half an hour on 2 cores; the counts are in issue 10's closing note,
-# made when these functions lived in pchip/solver.py and pchip/backend.py).
+# (slow, about half an hour on 2 cores; the last counts were made when these
+# functions lived in pchip/solver.py and pchip/backend.py).
 # Run with PCHIP_NO_NUMBA=1: mutmut changes the interpreted functions, which the
 # compiled kernel would not see.
 MUTATED := "pchip._core.certificate.x_certify*" "pchip._core.certificate.x_tangent_dd*" \

@@ -3,8 +3,8 @@
     python benchmarks/run.py [--quick] [--out FILE] [--readme]
 
 One run, one process, the same inputs for the rows that are compared
-(float64).  The targets are those of issue 19 (the README's "Speed"
-section); each is printed with its ratio, its limit and whether it is met.
+(float64).  Each target set for the solver (docs/speed.md says which
+are missed and why) is printed with its ratio, its limit and whether it is met.
 
 * **One call on Python floats** (the paper's use, one inversion per frame):
   ``inverse``, ``inverse_hermite``, ``Spline(1000 keys, knots=...).inverse``

@@ -71,3 +71,34 @@ def test_docs_links_resolve():
             if target.startswith(("http:", "https:", "mailto:")):
                 continue
             assert (page.parent / target).exists(), f"{page.name} links to a missing {target}"
+
+
+def test_figures_leaves_a_committed_figure_within_its_tolerance(tmp_path):
+    """The path rule: `python -m pchip figures` keeps a figure that differs from the fresh one only
+    within its tolerance (a machine whose libm moves a few pixels leaves the tree clean), replaces
+    one beyond it, and writes only under --out."""
+    import numpy as np
+    from PIL import Image
+    from pchip.study import compare
+    out = tmp_path / "repo"
+    (out / "figures").mkdir(parents=True)
+    fresh = tmp_path / "fresh"
+    subprocess.run([sys.executable, "-m", "pchip", "figures", "--out", str(fresh)], check=True,
+                   capture_output=True, cwd=tmp_path)
+    for name in ("fig4.png", "fig5.png"):
+        image = np.array(Image.open(fresh / "figures" / name).convert("RGB"), dtype=np.int16)
+        if name == "fig4.png":
+            image[:40, :40] -= 1                 # a few pixels move by one level: within the tolerance
+        else:
+            image -= 60                          # the whole figure darker: beyond it
+        image = np.clip(image, 0, 255)
+        Image.fromarray(image.astype(np.uint8)).save(out / "figures" / name)
+    near, far = (out / "figures" / n for n in ("fig4.png", "fig5.png"))
+    assert compare.images_match(near, fresh / "figures" / "fig4.png")
+    assert not compare.images_match(far, fresh / "figures" / "fig5.png")
+    kept = near.read_bytes()
+    subprocess.run([sys.executable, "-m", "pchip", "figures", "--out", str(out)], check=True,
+                   capture_output=True, cwd=tmp_path)
+    assert near.read_bytes() == kept
+    assert far.read_bytes() == (fresh / "figures" / "fig5.png").read_bytes()
+    assert sorted(p.name for p in out.iterdir()) == ["figures"]
