@@ -161,15 +161,14 @@ def test_the_book_extra_is_pinned_and_in_environment_yml():
         name = re.sub(r"[-_.]+", "-", req.name.lower())
         assert name in pins, f"{name} is not in requirements.lock"
         assert req.specifier.contains(pins[name]), f"{name}=={pins[name]} is outside {req.specifier}"
-    pip_section = (ROOT / "environment.yml").read_text().split("- pip:")[-1]
-    listed = {line.split("#")[0].strip()[2:].replace(" ", "") for line in pip_section.splitlines()
-              if line.split("#")[0].strip().startswith("- ")}
-    assert {s.replace(" ", "") for s in extras["book"]} <= listed
+    # environment.yml installs the lock (tests/test_setup.py), which holds the book's packages
+    assert "-r requirements.lock" in (ROOT / "environment.yml").read_text()
 
 
 def test_the_readme_tells_how_to_read_the_book_and_cite_the_work():
     readme = (ROOT / "README.md").read_text()
-    section = readme.split("## Reading the book", 1)[1].split("\n## ", 1)[0]
+    assert "make book" in readme and "build/book/html" in readme
+    section = (ROOT / "docs" / "book.md").read_text()
     for words in ("make book", "make book-check", "build/book/html", "MathJax"):
         assert words in section
     assert "CITATION.cff" in readme
