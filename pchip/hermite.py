@@ -93,8 +93,10 @@ def harmonic_tangent(be, d_prev, d_next, eps=PAPER_EPS):
     with np.errstate(all="ignore"):
         delta = 1.0 / d_prev + 1.0 / d_next
         m = 2.0 / delta
-    # delta == 0 (opposite steps that cancel) counts as below any eps, 0 included
-    zero = (xp.abs(d_prev) < eps) | (xp.abs(d_next) < eps) | (xp.abs(delta) < eps) | (delta == 0)
+    # A zero step, and delta == 0 (opposite steps that cancel), count as below any eps, 0 included
+    # (with eps = 0, 1/0 = inf against an overflowing -1/d would make delta NaN).
+    zero = (xp.abs(d_prev) < eps) | (xp.abs(d_next) < eps) | (xp.abs(delta) < eps) | (delta == 0) \
+        | (d_prev == 0) | (d_next == 0)
     return xp.where(zero, 0.0, m)
 
 

@@ -192,13 +192,21 @@ class JaxBackend:
     logical_not = staticmethod(jnp.logical_not)
     exponent_where = staticmethod(jnp.where)
     reciprocal_fused = staticmethod(_fusible_reciprocal)
-    log = staticmethod(jnp.log)
     #: XLA folds (1 + v) - 1 to v, which would cancel TwoSum's error term.
     opaque = staticmethod(lax.optimization_barrier)
 
     @staticmethod
+    def log(v):
+        """log(v), subnormal v included (XLA reads it as 0): log(m) - 1074 ln 2 from its mantissa m."""
+        bits = _bits(v)
+        subnormal = (bits > 0) & (bits < 2 ** 52) & ~jnp.signbit(v)
+        rebuilt = jnp.log(jnp.where(subnormal, bits.astype(jnp.float64), 1.0)) - 1074 * np.log(2.0)
+        return jnp.where(subnormal, rebuilt, jnp.log(v))
+
+    @staticmethod
     def searchsorted(sorted_keys, v):
-        return jnp.searchsorted(sorted_keys, v, side="left")
+        """On the doubles' ordered bit patterns: XLA compares subnormals as 0."""
+        return jnp.searchsorted(_ordered(sorted_keys), _ordered(v), side="left")
 
     @staticmethod
     def divide(a, b):

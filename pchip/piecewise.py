@@ -37,7 +37,11 @@ def segment_of(be, tables, y, log, decreasing):
     """(k, w, target): the segment whose keys bracket y, the value to invert on it
     (log y for LPCHIP; y <= 0 lies below every positive key: -inf), and the
     search's oriented target."""
-    w = be.where(y > 0, be.log(be.where(y > 0, y, 1.0)), -math.inf) if log else y
+    if log:
+        positive = be.less(0.0, y)               # (ordered from the bits in JAX: subnormals too)
+        w = be.where(positive, be.log(be.where(positive, y, 1.0)), -math.inf)
+    else:
+        w = y
     w = be.where(be.isnan(y), math.nan, w)
     target = -w if decreasing else w
     k = be.clip(be.searchsorted(tables.search, target) - 1, 0, tables.keys.shape[0] - 2)
@@ -48,10 +52,11 @@ def clamp_to_range(be, tables, k, t, w, target):
     """(k, t) with the clamping rule applied to the segment's t (see :func:`locate`)."""
     keys, search = tables.keys, tables.search
     # Keep the first u of a plateau that spans the target.
-    t = be.where(keys[k] == keys[k + 1], 0.0, t)
+    t = be.where(be.equal(keys[k], keys[k + 1]), 0.0, t)
     # The clamping rule, also where an end segment is a plateau: beyond the
     # range, the end knots (k and t chosen so that u is that knot exactly).
-    below, above = target < search[0], target > search[-1]
+    # (be.less orders subnormals too, which XLA's comparisons read as 0.)
+    below, above = be.less(target, search[0]), be.less(search[-1], target)
     k = be.where(below, 0, be.where(above, keys.shape[0] - 2, k))
     t = be.where(below, 0.0, be.where(above, 1.0, t))
     return k, be.where(be.isnan(w), math.nan, t)

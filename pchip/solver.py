@@ -175,12 +175,14 @@ def check_monotone_tangents(x1, x2, m1, m2):
                 | ((d == 0) & (m == 0)) | np.isnan(m) | np.isnan(d)
             if np.all(inside):
                 continue
-            for i in np.flatnonzero(~np.asarray(inside).reshape(-1)):
-                v1, v2, v = (float(np.asarray(a).reshape(-1)[i]) if np.ndim(a) else float(a)
-                             for a in (x1, x2, m))
+            flagged = np.flatnonzero(~np.asarray(inside).reshape(-1))
+            triples = np.stack([np.broadcast_to(a, np.shape(inside)).reshape(-1)[flagged] for a in (x1, x2, m)], 1)
+            # each distinct (x1, x2, m) once (broadcasting repeats them), in the order they first occur
+            _, first = np.unique(triples, axis=0, return_index=True)
+            for v1, v2, v in triples[np.sort(first)].tolist():
                 if _tangent_is_monotone(v1, v2, v):
                     continue
-                dv = float(np.asarray(d).reshape(-1)[i]) if np.ndim(d) else float(d)
+                dv = v2 - v1
                 hint = (f" (3 * (x2 - x1) rounds up here: use math.nextafter({name}, 0))"
                         if dv != 0 and 3 < v / dv * (1 + 2.0 ** -50) and v / dv <= 3 * (1 + 2.0 ** -51) else "")
                 raise ValueError(f"{name} must have the sign of x2 - x1 and at most 3 times it "

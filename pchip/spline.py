@@ -367,7 +367,7 @@ class Spline:
 
     def _compiled_locate(self, y, method):
         """(k, t, u) as flat arrays, from the compiled kernel; undecided t settled exactly."""
-        flat = np.ascontiguousarray(y, dtype=np.float64).reshape(-1)
+        flat = np.array(y, dtype=np.float64, order="C").reshape(-1)
         out = np.empty((4, flat.size))
         compiled.run_loop("curve_locate", flat.size, self._packed, flat, method == "accurate", self.log,
                           self._decreasing, self.uniform, out)
@@ -446,7 +446,11 @@ def _knot_tangents(keys, h, rule, ends):
         m[1:-1] = 0.5 * (dp + dn)
         m[0], m[-1] = 0.5 * delta[0], 0.5 * delta[-1]
     else:
-        w1, w2 = 2.0 * hn + hp, hn + 2.0 * hp
+        with np.errstate(over="ignore"):
+            w1, w2 = 2.0 * hn + hp, hn + 2.0 * hp
+        if not (np.all(np.isfinite(w1)) and np.all(np.isfinite(w2))):
+            raise ValueError("knots must be closer than the double range allows (the weights 2 h_k + h_(k-1) "
+                             "overflow): scale the knots down")
         with np.errstate(all="ignore"):
             inner = 1.0 / ((w1 / dp + w2 / dn) / (w1 + w2))     # SciPy's order of operations
         ok = (dp != 0) & (dn != 0) & np.isfinite(inner)

@@ -186,3 +186,41 @@ def test_a_nan_query_does_not_hide_an_undecided_one():
     assert math.isnan(u[0])
     assert u[1] == s.inverse(tie) == 1.0 + oracle.expected_hermite(0.0, 2.0, *s.inverse_tables.m_left[1:2],
                                                                    *s.inverse_tables.m_right[1:2], tie)
+
+
+def test_jax_spline_reads_subnormal_keys_and_targets():
+    jax = pytest.importorskip("jax")
+    with jax.enable_x64(True):
+        s = pchip.Spline([1e-310, 2e-310, 3e-310])
+        y = np.array([1.5e-310, 2.5e-310])
+        assert np.array_equal(np.asarray(s.inverse(y, backend="jax")), s.inverse(y))
+        z = pchip.Spline([0.0, 5e-324, 1e-323, 1e-300])
+        assert np.asarray(z.inverse(np.array([5e-324]), backend="jax"))[0] == z.inverse(5e-324) == 1.0
+        lp = pchip.Spline([1e-320, 1e-300], log=True)
+        assert float(np.asarray(lp.inverse(np.array(1e-315), backend="jax"))) == pytest.approx(lp.inverse(1e-315),
+                                                                                               rel=1e-13)
+
+
+def test_a_forked_child_after_a_parallel_call_runs_serially():
+    import multiprocessing
+    n = compiled.PARALLEL_MIN * 2
+    keys = np.sort(np.random.default_rng(3).random((4, n)), axis=0)
+    y = 0.5 * (keys[1] + keys[2])
+    want = pchip.inverse(*keys, y)                     # starts the thread pool in this process
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        got = pool.starmap(pchip.inverse, [(*keys, y)] * 2, chunksize=1)
+    assert all(np.array_equal(g, want) for g in got)
+
+
+def test_broadcast_views_reach_the_kernel_as_copies(recwarn):
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert pchip.inverse(0.0, 1.0, 2.0, 3.0, np.array([1.5]))[0] == 0.5
+        assert pchip.inverse(np.zeros((1, 3)), 1.0, 2.0, 3.0, np.array([1.5, 1.25, 1.75])).shape == (1, 3)
+        CubicBezier(0.2, 0.0, 0.4, 1.0).parameter(np.array([0.3]))
+
+
+def test_knots_whose_weights_overflow_are_refused():
+    with pytest.raises(ValueError, match="knots"):
+        pchip.Spline([0.0, 1.0, 2.0], knots=[-1.7e308, 0.0, 1.7e308])

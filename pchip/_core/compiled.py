@@ -91,7 +91,8 @@ class Problem(NamedTuple):
         arrays = np.broadcast_arrays(*arrays)
         with np.errstate(all="ignore"):
             if AVAILABLE:
-                flat = [np.ascontiguousarray(a, dtype=np.float64).reshape(-1) for a in arrays]
+                # a copy: numba must not be handed NumPy's read-only broadcast views
+                flat = [np.array(a, dtype=np.float64, order="C").reshape(-1) for a in arrays]
                 encoded = np.empty(flat[0].shape)
                 run_loop(self.name + "_array", encoded.size, *flat, accurate, encoded)
                 encoded = encoded.reshape(arrays[0].shape)
@@ -106,7 +107,7 @@ BEZIER = Problem("bezier", inversions.bezier_encoded, "bezier_roots")
 
 
 def _numba_importable():
-    if os.environ.get("PCHIP_NO_NUMBA"):
+    if os.environ.get("PCHIP_NO_NUMBA", "").strip() not in ("", "0"):
         return False
     return importlib.util.find_spec("numba") is not None
 
@@ -197,16 +198,27 @@ _ENTRY_SOURCE = (_ENTRY_HEAD + _ENTRY_LOOPS.format(options="", suffix="", loop="
 
 #: Arrays of at least this many elements run over numba's threads (one per core).
 PARALLEL_MIN = 16384
-# numba's default threading layer ("workqueue") must not be entered by two
-# threads at once: a caller that finds it busy runs the serial loop instead.
+# numba's threading layers are not all safe to enter from two threads at once
+# (workqueue) or after a fork (GNU OpenMP aborts a forked child that starts a
+# parallel region): a caller that finds the pool busy runs the serial loop, and
+# so does every process forked after the pool started.
 _PARALLEL_LOCK = threading.Lock()
+_PARALLEL = {"allowed": True}
+
+
+def _serial_after_fork():
+    _PARALLEL["allowed"] = False
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_serial_after_fork)
 
 
 def run_loop(name, size, *args):
     """Run the compiled loop ``name`` (e.g. ``"pchip_array"``) over ``size`` elements,
     on every core when the array is large and no other thread is using them."""
     compiled_kernels = kernels()
-    if size >= PARALLEL_MIN and _PARALLEL_LOCK.acquire(blocking=False):
+    if size >= PARALLEL_MIN and _PARALLEL["allowed"] and _PARALLEL_LOCK.acquire(blocking=False):
         try:
             return getattr(compiled_kernels, name + "_parallel")(*args)
         finally:
@@ -243,8 +255,10 @@ def _writable_folder():
         probe.write_text("")
         probe.unlink()
         return folder
-    except OSError:          # a read-only home: a per-process folder (compiles each time)
-        return Path(tempfile.mkdtemp(prefix="pchip-kernels-"))
+    except OSError:          # a read-only home: one folder per user in the temporary directory
+        folder = Path(tempfile.gettempdir()) / f"pchip-{os.getuid() if hasattr(os, 'getuid') else 'user'}" / folder.name
+        folder.mkdir(parents=True, exist_ok=True)
+        return folder
 
 
 def _load():
