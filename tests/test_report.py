@@ -97,6 +97,9 @@ def test_a_quick_run_never_contradicts_the_full_one():
         for h in quick["hypotheses"]:
             for q, f in zip(report.hypothesis_verdict(h), full[h["hypothesis"]]):
                 assert q in (f, "too few cases to decide"), (h["hypothesis"], q, f)
+        summary = report.render(quick, quick["fig4_base"], "figures", "results").split("## 1.")[0]
+        assert "Robustness, Newton: too few cases to decide" in summary
+        assert "Robustness, analytic: not reproduced" in summary       # 1e5 cases decide 79916 against 1
         text = report.readme_summary(quick)
         assert "not reproduced" not in text and "differ with NumPy's uniforms" not in text or \
             "not explained" in full["as published: float64, NumPy uniforms"]

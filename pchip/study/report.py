@@ -236,7 +236,7 @@ def _hypothesis_rows(hyps):
                      f"analytic: {ana}; Newton: {newt} (delta 1e-8: {n8_status})"
                      + (f"; residual stop: {res_status}" if res_status == "explained" else "")])
         verdicts.append((h["hypothesis"], ana == "explained", newt == "explained", n8_status == "explained",
-                         count_test.TOO_FEW in (ana, newt)))
+                         ana == count_test.TOO_FEW, newt == count_test.TOO_FEW))
     return rows, verdicts
 
 
@@ -266,7 +266,8 @@ def _hypotheses_section(hyps):
     rows, verdicts = _hypothesis_rows(hyps)
     explains_newton = [v[0] for v in verdicts if v[2] and v[3]]
     explains_analytic = [v[0] for v in verdicts if v[1]]
-    too_few = all(v[4] for v in verdicts)
+    # (analytic, Newton): every hypothesis too few to decide
+    too_few = (all(v[4] for v in verdicts), all(v[5] for v in verdicts))
     ranking = ranked_hypotheses(hyps, "newton")
     text = [
         "## 3. Why the counts differ: hypotheses and verdicts",
@@ -281,9 +282,9 @@ def _hypotheses_section(hyps):
         "",
         "- Newton's counts (and the delta 1e-8 count) are explained by: "
         + (", ".join(explains_newton) if explains_newton else
-           f"{count_test.TOO_FEW} (n = {hyps[0]['samples']})" if too_few else "no hypothesis tested") + ".",
+           f"{count_test.TOO_FEW} (n = {hyps[0]['samples']})" if too_few[1] else "no hypothesis tested") + ".",
         "- The analytic counts are explained by: " + (", ".join(explains_analytic) if explains_analytic else
-                                                     f"{count_test.TOO_FEW} (n = {hyps[0]['samples']})" if too_few
+                                                     f"{count_test.TOO_FEW} (n = {hyps[0]['samples']})" if too_few[0]
                                                      else "no hypothesis tested (listed as unexplained below)") + ".",
         "- Ranked by the Poisson log-likelihood of the paper's Newton counts under each hypothesis' rates "
         "(higher is closer): " + "; ".join(f"{name} ({score:.1f})" for score, name in ranking) + ".",
@@ -599,12 +600,10 @@ def render(data, zoom, figures_dir, results_dir):
     hits, _ = fig4_answer(zoom)
     undecided = f"{count_test.TOO_FEW} (n = {data['robustness']['samples']}; the full scale decides)"
     unexplained = []
-    if too_few:
-        pass
-    elif not explains_analytic:
+    if not explains_analytic and not too_few[0]:
         unexplained.append("the analytic robustness counts "
                            f"({_paper_counts('analytic', ('1e-16', '1e-15', '1e-14'))} above 1e-16 / 1e-15 / 1e-14)")
-    if not explains_newton and not too_few:
+    if not explains_newton and not too_few[1]:
         unexplained.append("Newton's robustness counts")
     if not hits:
         unexplained.append(f"the base {PAPER['fig4_base']:g} of Fig. 4 (section 6)")
@@ -619,9 +618,9 @@ def render(data, zoom, figures_dir, results_dir):
         "## Summary\n\n" + "\n".join([
             f"- Root selection: {'reproduces' if roots_ok else 'differs'} (section 1).",
             "- Robustness, Newton: " + ("explained by " + ", ".join(explains_newton) if explains_newton
-                                         else undecided if too_few else "not reproduced") + " (sections 2-3).",
+                                         else undecided if too_few[1] else "not reproduced") + " (sections 2-3).",
             "- Robustness, analytic: " + ("explained by " + ", ".join(explains_analytic) if explains_analytic
-                                           else undecided if too_few else
+                                           else undecided if too_few[0] else
                                            "not reproduced" + ("; not attainable in double precision "
                                                                "with inputs of this kind"
                                                                if not attainable else "")) + " (sections 2-3).",
