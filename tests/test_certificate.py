@@ -202,14 +202,23 @@ def test_jax_spline_reads_subnormal_keys_and_targets():
 
 
 def test_a_forked_child_after_a_parallel_call_runs_serially():
-    import multiprocessing
-    n = compiled.PARALLEL_MIN * 2
-    keys = np.sort(np.random.default_rng(3).random((4, n)), axis=0)
-    y = 0.5 * (keys[1] + keys[2])
-    want = pchip.inverse(*keys, y)                     # starts the thread pool in this process
-    with multiprocessing.get_context("fork").Pool(2) as pool:
-        got = pool.starmap(pchip.inverse, [(*keys, y)] * 2, chunksize=1)
-    assert all(np.array_equal(g, want) for g in got)
+    """In a fresh interpreter (no JAX, whose threads make any fork risky): the parent
+    uses the thread pool, then forked workers invert the same arrays."""
+    import subprocess
+    import sys
+    code = """
+import multiprocessing, numpy as np, pchip
+from pchip._core import compiled
+n = compiled.PARALLEL_MIN * 2
+keys = np.sort(np.random.default_rng(3).random((4, n)), axis=0)
+y = 0.5 * (keys[1] + keys[2])
+want = pchip.inverse(*keys, y)
+with multiprocessing.get_context("fork").Pool(2) as pool:
+    got = pool.starmap(pchip.inverse, [(*keys, y)] * 2, chunksize=1)
+print(all(np.array_equal(g, want) for g in got))
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and out.stdout.strip() == "True", out.stderr
 
 
 def test_broadcast_views_reach_the_kernel_as_copies(recwarn):
