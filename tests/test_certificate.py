@@ -51,22 +51,17 @@ def route(request, monkeypatch):
     return request.param
 
 
-def test_hard_pchip_cases(route):
-    args, want = columns(CASES["pchip"])
-    assert same_bits(pchip.inverse(*args), want)
-    assert all(pchip.inverse(*(float(a[i]) for a in args)) == want[i] for i in range(0, want.size, 7))
-    fast = pchip.inverse(*args, method="fast")
-    sample = range(0, want.size, 5)
-    assert all(oracle.within_ulps(*(float(a[i]) for a in args), float(fast[i]), 8) for i in sample)
-
-
-def test_hard_hermite_cases(route):
-    args, want = columns(CASES["hermite"])
-    assert same_bits(pchip.inverse_hermite(*args), want)
-    assert all(pchip.inverse_hermite(*(float(a[i]) for a in args)) == want[i] for i in range(0, want.size, 7))
-    fast = pchip.inverse_hermite(*args, method="fast")
-    sample = range(0, want.size, 3)
-    assert all(oracle.within_ulps_hermite(*(float(a[i]) for a in args), float(fast[i]), 8) for i in sample)
+@pytest.mark.parametrize("family, invert, within_ulps, every", [
+    ("pchip", pchip.inverse, oracle.within_ulps, 5),
+    ("hermite", pchip.inverse_hermite, oracle.within_ulps_hermite, 3),
+])
+def test_hard_segment_cases(route, family, invert, within_ulps, every):
+    """accurate: the oracle's answer on arrays and on Python floats; fast: within 8 ulps."""
+    args, want = columns(CASES[family])
+    assert same_bits(invert(*args), want)
+    assert all(invert(*(float(a[i]) for a in args)) == want[i] for i in range(0, want.size, 7))
+    fast = invert(*args, method="fast")
+    assert all(within_ulps(*(float(a[i]) for a in args), float(fast[i]), 8) for i in range(0, want.size, every))
 
 
 def test_hard_bezier_cases(route):

@@ -4,7 +4,6 @@ Every ```python block of README.md and docs/*.md that holds ``>>>`` lines is
 run as a doctest (its printed values must match), from an empty folder
 outside the checkout, so nothing relies on the repository root.
 """
-import doctest
 import re
 import subprocess
 import sys

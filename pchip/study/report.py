@@ -7,7 +7,6 @@ every verdict from the rules below, which the report states.
 """
 from __future__ import annotations
 
-import math
 import os
 
 from . import count_test, timing
