@@ -12,10 +12,12 @@ References: Dekker (1971); Knuth, TAOCP vol. 2, 4.2.2; Hida, Li & Bailey,
 """
 from __future__ import annotations
 
-__all__ = ["two_sum", "quick_two_sum", "split", "two_prod", "dd_add", "dd_add_sloppy", "dd_mul_d",
+__all__ = ["SPLIT", "two_sum", "quick_two_sum", "split", "two_prod", "dd_add", "dd_add_sloppy", "dd_mul_d",
            "dd_mul", "dd_scale"]
 
-_SPLITTER = 134217729.0  # 2^27 + 1
+#: 2^27 + 1, Dekker's splitting constant.
+SPLIT = 134217729.0
+_SPLITTER = SPLIT
 
 
 def two_sum(a, b):

@@ -25,6 +25,8 @@ import struct
 
 import numpy as np
 
+from ._core.tangents import exact as exact_tangent
+
 __all__ = ["pchip_root", "hermite_root", "bezier_root", "pchip_roots", "hermite_roots", "bezier_roots"]
 
 _UNIT = 1074            # values in units of 2^-1074
@@ -162,15 +164,6 @@ def _infinite_sign(v):
     return -1 if _bits(v) < 0 else 1
 
 
-def _tangent(d_seg, d_other, other_infinite):
-    """(numerator, denominator > 0) of 2 d_seg d_other / (d_seg + d_other), d_seg > 0."""
-    if other_infinite:
-        return (2 * d_seg, 1) if d_other > 0 else (0, 1)
-    if d_other <= 0:
-        return 0, 1
-    return 2 * d_seg * d_other, d_seg + d_other
-
-
 def pchip_root(x0, x1, x2, x3, y, start=None):
     """The correctly rounded inverse PCHIP of the doubles (the solver's conventions)."""
     x0, x1, x2, x3, y = (float(v) for v in (x0, x1, x2, x3, y))
@@ -186,8 +179,8 @@ def pchip_root(x0, x1, x2, x3, y, start=None):
     inf0, inf3 = _infinite_sign(x0), _infinite_sign(x3)
     D0 = -s * inf0 if inf0 else X1 - s * _units(x0)
     D2 = s * inf3 if inf3 else s * _units(x3) - X2
-    N1, Q1 = _tangent(D1, D0, inf0 != 0)
-    N2, Q2 = _tangent(D1, D2, inf3 != 0)
+    N1, Q1 = exact_tangent(D1, D0, inf0 != 0)
+    N2, Q2 = exact_tangent(D1, D2, inf3 != 0)
     Q = Q1 * Q2
     cubic = _Cubic((X1 - Y) * Q, N1 * Q2,
                    3 * D1 * Q - 2 * N1 * Q2 - N2 * Q1,

@@ -71,6 +71,7 @@ from jax import lax
 
 from . import exact as _exact  # noqa: E402
 from ._core.inversions import bezier_encoded  # noqa: E402
+from ._core import tangents as _tangents  # noqa: E402
 from ._core.css import bezier_slope, bezier_x  # noqa: E402
 from . import paper as _paper  # noqa: E402
 from .backend import NUMPY  # noqa: E402
@@ -304,14 +305,8 @@ BACKEND = JaxBackend()
 
 
 def _tangent(d_prev, d_next):
-    """Threshold-free monotone harmonic tangent (the solver's rule), written
-    2 p / (1 + p / q) with |p| <= |q| so that neither it nor its derivative
-    over- or underflows for any normal steps (an infinite q gives 2 p)."""
-    same = (d_prev != 0) & (d_next != 0) & ((d_prev > 0) == (d_next > 0))
-    small = jnp.abs(d_prev) <= jnp.abs(d_next)
-    p = jnp.where(same, jnp.where(small, d_prev, d_next), 0.0)
-    q = jnp.where(same, jnp.where(small, d_next, d_prev), 1.0)
-    return jnp.where(same, 2.0 * p / (1.0 + p / q), 0.0)
+    """The solver's threshold-free monotone harmonic tangent (differentiable)."""
+    return _tangents.harmonic(jnp, d_prev, d_next)
 
 
 def pchip_value(x0, x1, x2, x3, t):

@@ -51,7 +51,7 @@ from numpy.typing import ArrayLike
 
 from .backend import NUMPY
 from .hermite import PAPER_EPS, TANGENT_RULES, hermite
-from ._core import compiled
+from ._core import compiled, tangents
 from .piecewise import InverseTables, curve_inverse, curve_parameter, locate
 from .solver import DEFAULT_METHOD, check_method, solve_hermite
 from .validation import real_array
@@ -417,6 +417,8 @@ def _uniform_tangents(keys, rule, eps):
     d_next = np.concatenate([d, zero])
     if rule == "regular":
         return TANGENT_RULES[rule](d_prev, d_next)
+    if eps == 0:
+        return tangents.harmonic(np, d_prev, d_next, monotone=rule == "monotone")
     return TANGENT_RULES[rule](d_prev, d_next, eps)
 
 
@@ -452,11 +454,8 @@ def _knot_tangents(keys, h, rule, ends):
             raise ValueError("knots must be closer than the double range allows (the weights 2 h_k + h_(k-1) "
                              "overflow): scale the knots down")
         with np.errstate(all="ignore"):
-            inner = 1.0 / ((w1 / dp + w2 / dn) / (w1 + w2))     # SciPy's order of operations
-        ok = (dp != 0) & (dn != 0) & np.isfinite(inner)
-        if rule == "monotone":
-            ok &= np.sign(dp) == np.sign(dn)
-        m[1:-1] = np.where(ok, inner, 0.0)
+            inner = tangents.harmonic(np, dp, dn, monotone=rule == "monotone", weights=(w1, w2))
+        m[1:-1] = np.where(np.isfinite(inner), inner, 0.0)
     if ends == "one-sided":
         with np.errstate(all="ignore"):
             m[0] = _one_sided(h[0], h[1], delta[0], delta[1], rule == "monotone")

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import pchip
-from pchip import CubicBezier, solver
+from pchip import CubicBezier, doubledouble, solver
 from pchip._core import bound, certificate, compiled
 from pchip.backend import NUMPY
 
@@ -228,3 +228,55 @@ def test_broadcast_views_reach_the_kernel_as_copies(recwarn):
 def test_knots_whose_weights_overflow_are_refused():
     with pytest.raises(ValueError, match="knots"):
         pchip.Spline([0.0, 1.0, 2.0], knots=[-1.7e308, 0.0, 1.7e308])
+
+
+def _whole_range_steps(rng, n):
+    """Positive steps of log-uniform magnitude over the whole double range, subnormals included."""
+    return np.ldexp(rng.uniform(0.5, 1.0, n), rng.integers(-1074, 1023, n))
+
+
+def test_the_tangent_rule_agrees_in_every_arithmetic():
+    """The harmonic rule, written once in pchip._core.tangents in four
+    arithmetics: each agrees with the exact 2 d1 d / (d1 + d) (Fractions)."""
+    from fractions import Fraction
+
+    from pchip._core import tangents
+
+    rng = np.random.default_rng(190)
+    seg, other = _whole_range_steps(rng, 3000), _whole_range_steps(rng, 3000)
+    other[::7] *= -1.0                                   # sign changes: 0 in every arithmetic
+    m = tangents.harmonic(np, seg, other)
+    for i in range(seg.size):
+        d1, d = Fraction(float(seg[i])), Fraction(float(other[i]))
+        want = 2 * d1 * d / (d1 + d) if d > 0 else Fraction(0)
+        N, Q = tangents.exact(int(d1 * 2 ** 1074), int(d * 2 ** 1074), False)
+        assert Fraction(N, Q) / 2 ** 1074 == want
+        # double: a few roundings (q/p, a + b r, p / .); the result may be subnormal
+        assert abs(Fraction(float(m[i])) - want) <= 3 * Fraction(2) ** -52 * want + Fraction(2) ** -1074
+        if d > 0 and 2.0 ** -900 < seg[i] < 2.0 ** 900 and 2.0 ** -900 < other[i] < 2.0 ** 900:
+            scale = 2.0 ** -math.frexp(float(seg[i]))[1]           # the certificate's normalised keys
+            g, o = float(seg[i]) * scale, float(other[i]) * scale
+            if o < 2.0 ** -900:
+                continue
+            hi, lo = tangents.double_double(NUMPY, (g, 0.0), (o, 0.0), doubledouble.split(g))
+            exact_scaled = want * Fraction(scale)
+            assert abs(Fraction(float(hi)) + Fraction(float(lo)) - exact_scaled) <= Fraction(2) ** -100 * exact_scaled
+            alpha, _ = tangents.ratios(NUMPY, o / g, 0.0)
+            assert abs(Fraction(float(alpha)) - exact_scaled / Fraction(g)) <= 4 * Fraction(2) ** -52 * 2
+
+
+def test_the_spline_and_jax_tangents_take_extreme_steps():
+    """Steps below 5.6e-309, whose reciprocals overflow, give the harmonic mean, not 0 or NaN; so do
+    steps near the largest double."""
+    keys = np.array([0.0, 1e-310, 4e-310, 6e-310, 7e-310])
+    steps = np.diff(keys)
+    from fractions import Fraction
+    want = [float(2 * Fraction(a) * Fraction(b) / (Fraction(a) + Fraction(b))) for a, b in zip(steps[:-1], steps[1:])]
+    s = pchip.Spline(keys)
+    assert np.allclose(s.inverse_tables.m_left[1:], want, rtol=0, atol=2 * 2.0 ** -1074)
+    # Steps near the top of the range, where 2 p overflowed in JAX's old form (XLA flushes
+    # subnormals to zero, so JAX's derivatives read tiny steps as 0, as documented).
+    pj = pytest.importorskip("pchip.jax")
+    big = pchip.Spline([-1.7e308, 0.0, 1.7e308])
+    m = np.asarray(pj._tangent(np.array([1.7e308]), np.array([1.7e308])))      # the tests run JAX in 64-bit mode
+    assert m[0] == big.inverse_tables.m_left[1] == 1.7e308

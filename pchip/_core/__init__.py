@@ -1,5 +1,7 @@
 """The one certified core behind every inversion of the package (private).
 
+* :mod:`~pchip._core.tangents` -- the monotone harmonic tangent rule, once,
+  in each arithmetic (doubles, ratios, double-double, integers);
 * :mod:`~pchip._core.candidates` -- the candidate stage: a safeguarded Halley
   iteration on scale-free ratios (``method="fast"`` stops here);
 * :mod:`~pchip._core.certificate` -- the one midpoint certificate, its one

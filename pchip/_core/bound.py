@@ -18,7 +18,7 @@ The error model (u = 2^-53, the unit roundoff of a double):
 * a double operation errs by at most u of its result, and k of them in a
   row by gamma_k = k u / (1 - k u) (Higham, *Accuracy and Stability*, 3.1);
 * the harmonic tangents reach 2^-100 of themselves
-  (:func:`pchip._core.certificate.tangent_dd`, ``tests/test_certificate.py``);
+  (:func:`pchip._core.tangents.double_double`, ``tests/test_certificate.py``);
 * after normalisation max(|x1|, |x2|) is in [1/2, 1), the tangents are at
   most 3 d1 and d1 <= 2, t is in [2^-960, 1] and the Newton correction
   |h| <= 2^-49 t + ulp(t) / 2 <= (2^-49 + 2^-53) t;

@@ -36,8 +36,11 @@ from __future__ import annotations
 
 import math
 
+from ..doubledouble import SPLIT
+from . import tangents
+
 __all__ = ["FAST_ITERATIONS", "ACCURATE_ITERATIONS", "HERMITE_ACCURATE_ITERATIONS", "CONVERGED", "TINY_S",
-           "SPLIT", "tangent_ratios", "cube_root_start", "quadratic_start", "halley", "polish", "tiny_root", "solve_ratios",
+           "SPLIT", "cube_root_start", "quadratic_start", "halley", "polish", "tiny_root", "solve_ratios",
            "fast_pchip", "fast_hermite", "conventions"]
 
 #: Safeguarded Halley steps in double precision: the fast method's, and the
@@ -51,18 +54,6 @@ HERMITE_ACCURATE_ITERATIONS = 4
 CONVERGED = 2.0 ** -48
 #: s below 2^TINY_S (as mantissa in (1/2, 2) and exponent) is solved by tiny_root.
 TINY_S = -898
-
-
-def tangent_ratios(be, q0, q2):
-    """Both tangent ratios 2 q / (q + 1) (q = d_other / d1) with one division.
-
-    q <= 0 (a sign change, or a zero step) gives 0; q is capped at 2^200, where
-    the ratio is 2 to double precision, so the common denominator cannot overflow.
-    """
-    q0 = be.clip(q0, 0.0, 2.0 ** 200)
-    q2 = be.clip(q2, 0.0, 2.0 ** 200)
-    r = be.divide(2.0, (q0 + 1.0) * (q2 + 1.0))
-    return q0 * (q2 + 1.0) * r, q2 * (q0 + 1.0) * r
 
 
 def cube_root_start(be, v):
@@ -126,8 +117,6 @@ def halley(be, s, a, b, iterations):
     return t
 
 
-#: 2^27 + 1, Dekker's splitting constant.
-SPLIT = 134217729.0
 
 
 def polish(be, t, s, a, b):
@@ -239,7 +228,7 @@ def fast_pchip(be, x0, x1, x2, x3, y, iterations, polished=True):
     (k1, k2, k0, k3, ky), down = be.rescale(x1, x2, x0, x3, y)
     d1 = k2 - k1
     inv_d1 = be.reciprocal(d1)
-    alpha, beta = tangent_ratios(be, (k1 - k0) * inv_d1, (k3 - k2) * inv_d1)
+    alpha, beta = tangents.ratios(be, (k1 - k0) * inv_d1, (k3 - k2) * inv_d1)
     return solve_ratios(be, x1, x2, y, (k1, k2, ky, d1, inv_d1, down), alpha, beta, iterations, polished)
 
 

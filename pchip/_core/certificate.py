@@ -15,10 +15,10 @@ inversions are encoded once (:func:`encode`) and settled exactly by
 from __future__ import annotations
 
 from .. import doubledouble as ddm
-from .candidates import SPLIT
+from ..doubledouble import SPLIT
 
-__all__ = ["BOUND_RELATIVE", "BOUND_ABSOLUTE", "SMALLEST_T", "LARGEST_STEP", "tangent_dd", "residual_dd",
-           "certify", "encode", "dd_pchip_tangents"]
+__all__ = ["BOUND_RELATIVE", "BOUND_ABSOLUTE", "SMALLEST_T", "LARGEST_STEP", "residual_dd",
+           "certify", "encode"]
 
 #: The certificate's bound on its own rounding errors, relative to the sum of
 #: the residual's absolute terms M (derived by :mod:`pchip._core.bound`, with
@@ -31,56 +31,6 @@ BOUND_ABSOLUTE = 2.0 ** -990
 SMALLEST_T = 2.0 ** -960
 #: ... and only a Newton correction of at most 2^-49 t (Taylor's formula below).
 LARGEST_STEP = 2.0 ** -49
-
-
-def tangent_dd(be, seg, other, seg_split):
-    """The monotone harmonic tangent 2 seg other / (seg + other) in double-double.
-
-    ``seg`` (the segment's step, > 0, at most 2 after normalisation) and
-    ``other`` (the neighbouring step) are exact (hi, lo) differences.  A
-    neighbour above 2^110 seg is replaced by 2^110 seg (the tangent moves by
-    less than 2^-109 of itself, far inside the certificate's bound, and
-    Dekker's splitting cannot overflow).  The double approximation m is
-    corrected by (2 seg other - m S) / S with S = seg + other, the numerator
-    formed with error-free products so that its cancellation is exact: about
-    2^-100 relative accuracy.  ``seg_split = split(seg[0])`` is shared by
-    both tangents.
-    """
-    # The double-double steps (dd_add_sloppy, two_prod, quick_two_sum of
-    # pchip.doubledouble) are written out, the same operations in the same
-    # order: on Python floats the calls would cost more than the arithmetic.
-    g0, g1 = seg
-    cap = 2.0 ** 110 * g0
-    far = other[0] > cap
-    o0, o1 = be.where(far, cap, other[0]), be.where(far, 0.0, other[1])
-    s = o0 + g0                           # S = o + g (sloppy); both > 0 where m != 0
-    bb = s - o0
-    e = ((o0 - (s - bb)) + (g0 - bb)) + (o1 + g1)
-    S0 = s + e
-    S1 = e - (S0 - s)
-    inv_S = be.reciprocal_fused(S0)
-    m = 2.0 * g0 * (o0 * inv_S)
-    gh, gl = seg_split
-    p = o0 * g0                           # two_prod(o0, g0)
-    c = SPLIT * o0
-    oh = c - (c - o0)
-    ol = o0 - oh
-    e = ((oh * gh - p) + oh * gl + ol * gh) + ol * gl
-    q = m * S0                            # two_prod(m, S0)
-    c = SPLIT * m
-    mh = c - (c - m)
-    ml = m - mh
-    c = SPLIT * S0
-    sh = c - (c - S0)
-    sl = S0 - sh
-    f = ((mh * sh - q) + mh * sl + ml * sh) + ml * sl
-    cross = o0 * g1 + o1 * g0
-    numerator = (2.0 * p - q) + ((2.0 * e + 2.0 * cross) - f - m * S1)
-    correction = numerator * inv_S
-    hi = m + correction                   # quick_two_sum(m, correction)
-    lo = correction - (hi - m)
-    positive = o0 > 0
-    return be.where(positive, hi, 0.0), be.where(positive, lo, 0.0)
 
 
 def residual_dd(t, A, B, C, D):
@@ -179,10 +129,3 @@ def encode(be, t, decided, fixed, value):
     0) where the exact fallback must decide, which starts from that t."""
     start = be.where(t > 0.0, be.minimum(t, 1.0), 0.0)      # NaN -> 0
     return be.where(fixed, value, be.where(decided, t, -1.0 - start))
-
-
-def dd_pchip_tangents(be, n0, n1, n2, n3):
-    """The two harmonic PCHIP tangents of the normalised keys, as double-double pairs."""
-    d0, d1, d2 = ddm.two_sum(n1, -n0), ddm.two_sum(n2, -n1), ddm.two_sum(n3, -n2)
-    d1_split = ddm.split(d1[0])
-    return tangent_dd(be, d1, d0, d1_split), tangent_dd(be, d1, d2, d1_split)

@@ -229,12 +229,12 @@ def run_loop(name, size, *args):
 def _sources_digest():
     import numba
     from .. import doubledouble, piecewise
-    from . import candidates, certificate, compiled_backend, inversions
+    from . import candidates, certificate, compiled_backend, inversions, tangents
     h = hashlib.sha256()
     h.update(numba.__version__.encode())
     h.update(sys.version.encode())
     h.update(_ENTRY_SOURCE.encode())
-    for module in (doubledouble, piecewise, candidates, certificate, inversions, compiled_backend):
+    for module in (doubledouble, piecewise, tangents, candidates, certificate, inversions, compiled_backend):
         h.update(Path(module.__file__).read_bytes())
     return h.hexdigest()[:20]
 

@@ -141,8 +141,8 @@ def register():
     if _registered:
         return
     from .. import doubledouble, piecewise
-    from . import candidates, certificate, inversions
-    for module in (doubledouble, candidates, certificate, inversions, piecewise):
+    from . import candidates, certificate, inversions, tangents
+    for module in (doubledouble, tangents, candidates, certificate, inversions, piecewise):
         for value in list(vars(module).values()):
             if isinstance(value, type(register)) and value.__module__ == module.__name__:
                 register_jitable(**_OPTIONS)(value)

@@ -19,7 +19,8 @@ from __future__ import annotations
 from .. import doubledouble as ddm
 from .candidates import (ACCURATE_ITERATIONS, FAST_ITERATIONS, HERMITE_ACCURATE_ITERATIONS, conventions,
                          fast_hermite, fast_pchip)
-from .certificate import certify, dd_pchip_tangents, encode
+from .certificate import certify, encode
+from .tangents import dd_pchip
 
 __all__ = ["HERMITE_EXTRA_STEPS", "pchip_encoded", "hermite_encoded", "bezier_encoded", "certified_segment"]
 
@@ -36,7 +37,7 @@ def pchip_encoded(be, x0, x1, x2, x3, y, accurate):
         return be.where(fixed, value, fast_pchip(be, x0, x1, x2, x3, y, FAST_ITERATIONS))
     t = fast_pchip(be, x0, x1, x2, x3, y, ACCURATE_ITERATIONS, False)
     n1, n2, n0, n3, ny = be.normalise(x1, x2, x0, x3, y)
-    m1, m2 = dd_pchip_tangents(be, n0, n1, n2, n3)
+    m1, m2 = dd_pchip(be, n0, n1, n2, n3)
     t, decided = certify(be, t, n1, n2, m1, m2, ny)
     return encode(be, t, decided, fixed, value)
 
