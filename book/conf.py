@@ -44,6 +44,7 @@ TOCTREE = """
 :caption: Details
 
 docs/solver
+docs/contract
 docs/speed
 docs/solvers-in-use
 docs/reproducibility

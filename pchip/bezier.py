@@ -93,7 +93,7 @@ class CubicBezier:
 
     def __repr__(self):
         def show(a):
-            return repr(float(a)) if a.ndim == 0 else f"array{a.shape}"
+            return repr(float(a)) if a.ndim == 0 else repr(a)
         return (f"CubicBezier({show(self.p1x)}, {show(self.p1y)}, {show(self.p2x)}, "
                 f"{show(self.p2y)})")
 

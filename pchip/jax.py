@@ -79,7 +79,7 @@ from .fusible import reciprocal as _fusible_reciprocal  # noqa: E402
 from .hermite import hermite, hermite_derivative  # noqa: E402
 from .solver import DEFAULT_METHOD, check_method, check_monotone_tangents, solve, solve_hermite  # noqa: E402
 from .piecewise import InverseTables, curve_inverse  # noqa: E402
-from .validation import check_unit, real_array  # noqa: E402
+from .validation import NotRealError, broadcast, check_unit, real_array  # noqa: E402
 
 __all__ = ["X64_HELP", "require_x64", "JaxBackend", "BACKEND", "COMPILER_OPTIONS", "pchip_value", "inverse_kernel", "inverse",
            "hermite_inverse_kernel", "inverse_hermite", "real_jax_array", "paper_poly3",
@@ -392,14 +392,14 @@ def real_jax_array(name, a):
     if isinstance(a, (jax.Array, jax.core.Tracer)):
         if not (jnp.issubdtype(a.dtype, jnp.floating) or jnp.issubdtype(a.dtype, jnp.integer)
                 or a.dtype == jnp.bool_):
-            raise TypeError(f"{name} must be real, got dtype {a.dtype}")
+            raise NotRealError(f"{name} must be a real number or an array of real numbers, got dtype {a.dtype}")
         return jnp.asarray(a, dtype=jnp.float64)
     return jnp.asarray(real_array(name, a), dtype=jnp.float64)
 
 
 def _float64_broadcast(names, arrays):
     """Float64 JAX arrays of one shape; TypeError naming an argument that is not real."""
-    return jnp.broadcast_arrays(*(real_jax_array(n, a) for n, a in zip(names, arrays)))
+    return broadcast(names, [real_jax_array(n, a) for n, a in zip(names, arrays)], jnp)
 
 
 @_jit_outermost("method")

@@ -139,6 +139,10 @@ class Spline:
             if not np.all(np.isfinite(np.diff(knots_arr))):
                 raise ValueError("knots must be closer than the double range allows (a step overflows)")
         keys = np.log(values) if log else values
+        with np.errstate(over="ignore"):
+            if not np.all(np.isfinite(np.diff(keys, axis=0))):
+                raise ValueError("the differences of successive values overflow the double range: "
+                                 "scale the values down")
         h = _columns(np.diff(knots_arr), keys)
         if knots is None:
             m = _uniform_tangents(keys, tangents, PAPER_EPS if paper_thresholds else 0.0)
@@ -288,8 +292,15 @@ class Spline:
     def _check_invertible(self):
         if self.values.ndim > 1:
             raise ValueError(f"inverse needs scalar keys (values of shape (n,)), got shape {self.values.shape}")
-        if not self._monotone:
-            raise ValueError("inverse needs monotone keys and tangents='monotone'")
+        if self._monotone:
+            return
+        if self.tangents == "given":
+            raise ValueError("inverse needs a monotone curve: this one's values change direction, or a tangent "
+                             "has the wrong sign or exceeds 3 times its segment's slope")
+        if self.tangents != "monotone":
+            raise ValueError(f"inverse needs the monotone rule: build the curve with tangents='monotone' "
+                             f"(this one has tangents={self.tangents!r})")
+        raise ValueError("inverse needs monotone values: these change direction")
 
     @property
     def inverse_tables(self):
@@ -397,9 +408,14 @@ class Spline:
         y = real_array("y", y)
         if not compiled.AVAILABLE:
             with np.errstate(all="ignore"):
-                return locate(NUMPY, self._tables, y, method=method, log=self.log, decreasing=self._decreasing,
+                k, t = locate(NUMPY, self._tables, y, method=method, log=self.log, decreasing=self._decreasing,
                               hermite_solver=solve_hermite)
+            if y.ndim == 0:
+                return int(k), float(t)
+            return k, t
         k, t, _ = self._compiled_locate(y, method)
+        if y.ndim == 0:
+            return int(k[0]), float(t[0])
         return k.astype(np.int64).reshape(y.shape), t.reshape(y.shape)
 
 

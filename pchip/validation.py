@@ -1,61 +1,178 @@
-"""Argument checks shared by the public functions: real numbers only.
+"""The one input contract of the public API: real numbers in, float64 out.
 
-A numerical argument may be a Python or NumPy real number (bool, int,
-float) or an array of them.  None, strings, bytes, complex numbers and
-object arrays are refused with a ``TypeError`` that names the argument,
-never read as NaN or parsed.
+Every numerical argument of every public entry point (``inverse``,
+``inverse_hermite``, ``Spline`` and its methods, ``CubicBezier``, the
+``pchip.jax`` functions) goes through :func:`real_array` (or its fast
+scalar route :func:`real_float`, which accepts exactly the same scalars and
+gives the same float).  The table :data:`CONTRACT` says what each kind of
+input gives; ``docs/contract.md`` prints it and ``tests/test_contract.py``
+checks every entry point against it, cell by cell.
+
+The rules, in short:
+
+* Real numbers -- Python ``bool``/``int``/``float``, ``Fraction``,
+  ``Decimal``, NumPy booleans, integers and floats, lists and tuples of them,
+  object arrays holding them -- become float64, each value rounded to the
+  nearest double (``float()``'s rule: exact for float16, float32 and
+  integers up to 2^53), the same as a scalar or inside a list.
+* Refused with :class:`NotRealError` (a ``TypeError`` and a ``ValueError``,
+  so either ``except`` catches it), naming the argument: ``None``, strings,
+  bytes, complex numbers, dates and time spans, ragged lists, anything else.
+* Refused with ``ValueError``, naming the argument: an integer beyond the
+  double range; a ``longdouble`` value that float64 cannot hold exactly
+  (its precision was chosen: round it yourself with ``.astype(float)``); a
+  masked array with masked elements (fill or drop them: a result computed
+  from the data under the mask would be wrong silently).
+* All scalar (0-d) arguments give a Python ``float``; any array argument
+  gives a float64 array of the broadcast shape (zero-size included).
 """
 from __future__ import annotations
 
+import decimal
 import numbers
 
 import numpy as np
 
-__all__ = ["real_float", "real_array", "real_arrays", "check_unit"]
+__all__ = ["NotRealError", "CONTRACT", "real_float", "real_array", "real_arrays", "broadcast", "check_unit"]
+
+
+class NotRealError(TypeError, ValueError):
+    """An argument that is not a real number (nor an array of them)."""
+
+
+#: What each kind of input gives, at every public entry point (the docs' table).
+CONTRACT = {
+    "Python float, int, bool": "a float (bool as 0 or 1)",
+    "Fraction, Decimal": "a float, the value rounded to the nearest double",
+    "NumPy float16, float32, float64 scalar or 0-d array": "a float",
+    "NumPy integer or bool scalar": "a float",
+    "list, tuple (nested)": "a float64 array, elements as their scalars",
+    "NumPy array of bool, integers, float16/32/64": "a float64 array of the broadcast shape",
+    "object array of real numbers (Fraction, Decimal, int)": "a float64 array",
+    "zero-size array": "a zero-size float64 array",
+    "longdouble that float64 holds exactly": "a float or float64 array",
+    "longdouble that float64 cannot hold": "ValueError naming the argument",
+    "int beyond the double range (scalar or in a list)": "ValueError naming the argument",
+    "masked array without masked elements": "as its data",
+    "masked array with masked elements": "ValueError naming the argument",
+    "complex (scalar, array, or complex128 with zero imaginary part)": "NotRealError naming the argument",
+    "None, str, bytes, object": "NotRealError naming the argument",
+    "datetime64, timedelta64": "NotRealError naming the argument",
+    "ragged list": "NotRealError naming the argument",
+    "arguments that do not broadcast": "ValueError naming the arguments",
+}
 
 _REAL_KINDS = "biuf"
 
 
 def real_float(value):
-    """``value`` as a Python float when it is a real scalar, else None (use the array route)."""
+    """``value`` as a Python float when it is a real scalar that needs no further check, else None
+    (the caller takes the array route, which accepts or refuses it under the same rules)."""
     if type(value) is float:
         return value
-    if isinstance(value, (numbers.Real, np.bool_)):
+    if isinstance(value, np.generic):            # timedelta64 is an np.integer: read the kind
+        kind = value.dtype.kind
+        return float(value) if kind in "biu" or (kind == "f" and value.dtype.itemsize <= 8) else None
+    if isinstance(value, numbers.Real):
         try:
             return float(value)
-        except OverflowError:       # an int beyond the double range
+        except OverflowError:       # an int beyond the double range: the array route says so
             return None
     return None
 
 
+def _too_big(name, value):
+    return ValueError(f"{name}: an integer of {value.bit_length()} bits is beyond the double range")
+
+
+def _not_real(name, value, what=None):
+    what = what or type(value).__name__
+    return NotRealError(f"{name} must be a real number or an array of real numbers, got {what}")
+
+
+def _element(name, v):
+    """One element of an object array as a float (the scalar rules)."""
+    if isinstance(v, (bool, np.bool_)):
+        return float(v)
+    if isinstance(v, int):
+        try:
+            return float(v)
+        except OverflowError:
+            raise _too_big(name, v) from None
+    if isinstance(v, np.longdouble):
+        return float(_exact_float64(name, np.asarray(v)))
+    if isinstance(v, (numbers.Real, decimal.Decimal)):
+        try:
+            f = float(v)
+        except (OverflowError, ValueError):      # a huge Fraction; a signalling NaN
+            raise ValueError(f"{name}: the value {v!r} is beyond the double range") from None
+        if f in (np.inf, -np.inf) and isinstance(v, decimal.Decimal) and v.is_finite():
+            raise ValueError(f"{name}: the value {v!r} is beyond the double range")
+        return f
+    raise _not_real(name, v, f"an element of type {type(v).__name__}")
+
+
+def _exact_float64(name, array):
+    """A longdouble array as float64, refused when a value would be rounded."""
+    out = array.astype(np.float64)
+    with np.errstate(invalid="ignore", over="ignore"):
+        lost = (out.astype(array.dtype) != array) & ~np.isnan(array)
+    if np.any(lost):
+        raise ValueError(f"{name}: the {array.dtype} value {array[lost].flat[0]!r} is not a double; "
+                         f"round it yourself (e.g. {name}.astype(float)) to accept float64")
+    return out
+
+
 def real_array(name, value):
-    """``value`` as a float64 array; TypeError naming ``name`` unless it is real."""
+    """``value`` as a float64 array under the contract (:data:`CONTRACT`), naming ``name`` when refused."""
+    if type(value) is float:
+        return np.array(value)
     if isinstance(value, int) and not isinstance(value, bool):
         try:
-            float(value)
+            return np.array(float(value))
         except OverflowError:
-            raise ValueError(f"{name}: an integer of {value.bit_length()} bits is beyond the double range") from None
+            raise _too_big(name, value) from None
     if value is None or isinstance(value, (str, bytes)):
-        raise TypeError(f"{name} must be a real number or an array of them, got {type(value).__name__}")
+        raise _not_real(name, value)
+    if isinstance(value, np.ma.MaskedArray):
+        if np.ma.is_masked(value):
+            raise ValueError(f"{name} is a masked array with masked elements: fill them "
+                             f"({name}.filled(np.nan)) or drop them ({name}.compressed()) first")
+        value = value.data
     try:
         array = np.asarray(value)
-    except Exception as err:            # ragged lists and the like
-        raise TypeError(f"{name} must be a real number or an array of them: {err}") from None
-    if array.dtype.kind not in _REAL_KINDS:
-        raise TypeError(f"{name} must be real, got dtype {array.dtype} ({type(value).__name__})")
-    try:
+    except Exception:                   # ragged lists and the like
+        raise _not_real(name, value, f"a {type(value).__name__} that is not a regular array") from None
+    kind = array.dtype.kind
+    if kind in _REAL_KINDS:
+        if kind == "f" and array.dtype.itemsize > 8:
+            return _exact_float64(name, array)
         return array.astype(np.float64)
-    except OverflowError as err:
-        raise TypeError(f"{name}: {err}") from None
+    if kind == "O":
+        out = np.empty(array.shape)
+        for index, v in np.ndenumerate(array):
+            out[index] = _element(name, v)
+        return out
+    if kind == "c":
+        raise _not_real(name, value, f"complex values ({array.dtype})")
+    if kind in "mM":
+        raise _not_real(name, value, f"{array.dtype} (a date or time span: convert it to a number of "
+                                     f"seconds first, e.g. {name} / np.timedelta64(1, 's'))")
+    raise _not_real(name, value, f"dtype {array.dtype} ({type(value).__name__})")
+
+
+def broadcast(names, arrays, xp=np):
+    """``arrays`` broadcast to one shape; ValueError naming the arguments and their shapes otherwise."""
+    try:
+        return xp.broadcast_arrays(*arrays)
+    except ValueError:
+        shapes = ", ".join(f"{n} {tuple(np.shape(a))}" for n, a in zip(names, arrays))
+        raise ValueError(f"{', '.join(names)} do not broadcast to one shape: {shapes}") from None
 
 
 def real_arrays(names, values):
     """Float64 arrays of one broadcast shape (read-only views), one per name."""
-    arrays = [real_array(n, v) for n, v in zip(names, values)]
-    try:
-        return np.broadcast_arrays(*arrays)
-    except ValueError as err:
-        raise ValueError(f"{', '.join(names)} do not broadcast: {err}") from None
+    return broadcast(names, [real_array(n, v) for n, v in zip(names, values)])
 
 
 def check_unit(name, values, allow_nan=True):
