@@ -25,6 +25,7 @@ import csv
 import io
 import json
 import math
+import warnings
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -34,7 +35,7 @@ import numpy as np
 from .spline import Spline
 
 __all__ = ["MAX_FRAMES", "HEADER", "EXAMPLES", "Keyframes", "parse_keyframes", "load_keyframes", "example_keyframes",
-           "CameraPath", "frames_csv", "zoom_speeds"]
+           "CameraPath", "FrameTimeWarning", "frames_csv", "zoom_speeds", "keyframes_from"]
 
 #: The most frames one call samples (a CSV of 10^7 rows is about 2 GB).
 MAX_FRAMES = 10_000_000
@@ -53,9 +54,15 @@ class Keyframes:
     scales: np.ndarray
 
 
+class FrameTimeWarning(UserWarning):
+    """Frame times that double precision cannot tell apart (key times far from 0 for the frame rate)."""
+
+
 def _number(value, what):
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{what} must be a number, got {str(value)[:40]!r}")
+    if isinstance(value, bool):
+        raise ValueError(f"{what} must be a number, got the boolean {json.dumps(value)}")
+    if not isinstance(value, (int, float)):
+        raise ValueError(f"{what} must be a number, got {json.dumps(value, default=str)[:40]}")
     try:
         value = float(value)
     except OverflowError:
@@ -130,10 +137,19 @@ def load_keyframes(path):
     try:
         text = Path(path).read_text()
     except OSError as exc:
-        raise ValueError(f"cannot read {path}: {exc.strerror or exc}") from None
+        reason = exc.strerror or str(exc)
+        raise ValueError(f"cannot read {path}: {reason[:1].lower() + reason[1:]}") from None
     except UnicodeDecodeError:
         raise ValueError(f"{path} is not a text file") from None
     return _decode(text, path)
+
+
+def keyframes_from(name_or_path):
+    """The keyframes of a key file, or of a shipped example named without a path
+    (``"flythrough"``), so the examples work from any directory."""
+    if str(name_or_path) in EXAMPLES and not Path(name_or_path).exists():
+        return example_keyframes(str(name_or_path))
+    return load_keyframes(name_or_path)
 
 
 #: The example key files shipped with the package (``pchip/examples/NAME.json``).
@@ -153,12 +169,13 @@ class CameraPath:
 
     def __init__(self, keys: Keyframes):
         self.keys = keys
-        with np.errstate(all="ignore"):           # keys near the double range: differences overflow
-            self.time = Spline(keys.times)
-            self.position = Spline(keys.positions)          # three curves at once, shape (n, 3)
-            self.target = Spline(keys.targets)
-            self.roll = Spline(keys.rolls)
-            self.scale = Spline(keys.scales, log=True)
+        channels = {"time": keys.times, "position": keys.positions, "target": keys.targets,
+                    "roll": keys.rolls, "scale": keys.scales}   # position, target: three curves at once, (n, 3)
+        for name, values in channels.items():
+            try:
+                setattr(self, name, Spline(values, log=name == "scale"))
+            except ValueError as exc:
+                raise ValueError(f"the {name} keys: {exc}") from None
 
     def frame_times(self, fps, max_frames=MAX_FRAMES):
         """T_k = t_first + k / fps for every k with T_k <= t_last (ValueError
@@ -174,7 +191,16 @@ class CameraPath:
                              "(the limit is --max-frames)")
         count = int(math.floor(span)) + 1
         k = np.arange(count)
-        return k, np.minimum(t0 + k / fps, t1)
+        T = np.minimum(t0 + k / fps, t1)
+        repeated = np.flatnonzero(np.diff(T) <= 0)
+        if repeated.size:
+            i = int(repeated[0])
+            warnings.warn(FrameTimeWarning(
+                f"{repeated.size} of {count} frame times repeat the one before (first: frames {i} and {i + 1}, "
+                f"both at {float(T[i])!r} s): at times near {max(abs(t0), abs(t1)):.3g} s a double's step is "
+                f"{np.spacing(max(abs(t0), abs(t1))):.3g} s, too coarse for 1/{fps:g} s; "
+                f"shift the key times to start near 0"), stacklevel=2)
+        return k, T
 
     def sample(self, T):
         """Channels at frame times T: dict of arrays (u, position (n, 3), ...)."""

@@ -16,6 +16,7 @@ import os
 import signal
 import sys
 import threading
+import warnings
 from pathlib import Path
 
 from . import __version__
@@ -131,11 +132,16 @@ def _camera(args):
     from .study import publish
     if args.plot or args.animate:
         from .study import camera_figures, figures     # before writing anything: it needs the study extra
-    path = camera.CameraPath(camera.load_keyframes(args.keys))
+    path = camera.CameraPath(camera.keyframes_from(args.keys))
     text = camera.frames_csv(path, args.fps, args.max_frames)
     # Check every destination before writing any, so a bad one writes nothing.
     destinations = [args.output, args.plot, args.plot and args.plot.with_suffix(".pdf"), args.animate]
-    for target in filter(None, destinations):
+    destinations = list(filter(None, destinations))
+    for target in destinations:                 # those whose folder exists first: a refusal creates nothing
+        if target.parent.is_dir():
+            publish.check_writable(target)
+    for target in destinations:
+        publish.make_folder(target.parent)
         publish.check_writable(target)
     if args.output:
         publish.write_text(args.output, text)
@@ -216,7 +222,9 @@ def build_parser(prog=None):
                        description="Read KEYS.json, invert the time channel by inverse PCHIP and write "
                                    "one CSV row per frame; optionally plot the path.")
     p.add_argument("keys", metavar="KEYS.json", help='{"keyframes": [{"time": s, "position": [x, y, z], '
-                                                     '"target": [x, y, z], "roll": deg, "scale": s}, ...]}')
+                                                     '"target": [x, y, z], "roll": deg, "scale": s}, ...]}, '
+                                                     'or the name of a shipped example: flythrough, '
+                                                     'zoom_1e-16_to_1e26')
     p.add_argument("--fps", type=positive_float, default=24.0, help="frames per second (default 24)")
     p.add_argument("--max-frames", type=bounded_int(1, 10 ** 9), default=10_000_000, metavar="N",
                    help="refuse to sample more than N frames (default 1e7, about 2 GB of CSV)")
@@ -264,9 +272,34 @@ def main(argv=None):
             signal.signal(signal.SIGINT, previous)
 
 
+#: The commands whose --out is a folder they write (report and readme read theirs, so it must exist).
+_WRITES_INTO_OUT = ("reproduce", "figures", "verify")
+
+
+def _prepare_outputs(args):
+    """The one rule for output locations: every command creates the folders its outputs go in
+    (camera creates the folders of its files itself, once its frames are computed)."""
+    if args.command in _WRITES_INTO_OUT and getattr(args, "out", None) is not None:
+        from .study import publish
+        publish.make_folder(args.out)
+
+
+def _one_line(exc):
+    """The error's one line; an OSError from below names the user's path and its reason."""
+    if isinstance(exc, OSError) and exc.filename is not None and exc.strerror:
+        return f"cannot use {exc.filename}: {exc.strerror[:1].lower() + exc.strerror[1:]}"
+    return str(exc)
+
+
 def _run(args):
     try:
-        args.func(args)
+        _prepare_outputs(args)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", UserWarning)
+            args.func(args)
+        for w in caught:
+            if issubclass(w.category, UserWarning):
+                print(f"warning: {w.message}", file=sys.stderr)
         sys.stdout.flush()
     except _Failed:
         return 1
@@ -283,6 +316,6 @@ def _run(args):
             # The reader (| head) went away: stop quietly, as other tools do.
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
             return 1
-        print(f"error: {exc}", file=sys.stderr)
+        print(f"error: {_one_line(exc)}", file=sys.stderr)
         return 1
     return 0

@@ -128,8 +128,8 @@ def test_unreadable_files(tmp_path):
     bad.write_text("{not json")
     r = run(str(bad))
     assert r.returncode != 0 and "not valid JSON" in r.stderr
-    r = run(str(EXAMPLE), "-o", str(tmp_path / "no" / "such" / "dir.csv"))
-    assert r.returncode != 0 and "cannot write" in r.stderr
+    r = run(str(EXAMPLE), "-o", str(tmp_path / "no" / "such" / "dir.csv"))      # the folders are created
+    assert r.returncode == 0 and (tmp_path / "no" / "such" / "dir.csv").read_text().startswith("frame,")
 
 
 @pytest.mark.parametrize("flag", ["-o", "--plot", "--animate"])
@@ -137,12 +137,13 @@ def test_an_unwritable_destination_writes_nothing(tmp_path, flag):
     folder = tmp_path / "existing_dir"
     folder.mkdir()
     csv_out = tmp_path / "frames.csv"
-    target = str(folder) if flag == "-o" else str(tmp_path / "missing" / ("p.gif" if flag == "--animate" else "p.png"))
+    (tmp_path / "afile").write_text("x")                 # a file where a folder is needed
+    target = str(folder) if flag == "-o" else str(tmp_path / "afile" / ("p.gif" if flag == "--animate" else "p.png"))
     args = [flag, target] if flag == "-o" else ["-o", str(csv_out), flag, target]
     r = run(str(EXAMPLE), *args)
     assert r.returncode == 1 and "cannot write" in r.stderr and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["existing_dir"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile", "existing_dir"]
     assert list(folder.iterdir()) == []
 
 

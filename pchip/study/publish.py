@@ -18,7 +18,7 @@ import tempfile
 import threading
 from pathlib import Path
 
-__all__ = ["replacing", "write_text", "write_bytes", "write_json", "check_writable", "INTERRUPTED",
+__all__ = ["replacing", "write_text", "write_bytes", "write_json", "check_writable", "make_folder", "INTERRUPTED",
            "raise_if_interrupted"]
 
 #: Set by the command line's SIGINT handler: an interrupt that Python had to
@@ -68,15 +68,38 @@ def replacing(path, suffix=".tmp"):
         fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=suffix)
     except PermissionError:
         raise PermissionError(f"cannot write {path}: permission denied in {target.parent}") from None
+    except OSError as exc:                       # the temporary file's name is ours, not the user's
+        raise OSError(f"cannot write {path}: {_reason(exc)}") from None
     os.close(fd)
     try:
         yield Path(tmp)
         os.chmod(tmp, mode)
         os.replace(tmp, target)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
+        if isinstance(exc, OSError) and exc.filename is not None:
+            raise OSError(f"cannot write {path}: {_reason(exc)}") from None
         raise
+
+
+def _reason(exc):
+    """An OSError's reason without its file names (its strerror, lower case)."""
+    text = exc.strerror or str(exc)
+    return text[:1].lower() + text[1:]
+
+
+def make_folder(path):
+    """Create the folder ``path`` and its parents if missing (the command line's one
+    rule for output locations); OSError naming ``path`` when it cannot be a folder."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise NotADirectoryError(f"cannot write into {path}: it is a file, not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OSError(f"cannot create the folder {path}: {_reason(exc)}") from None
+    return path
 
 
 def write_bytes(path, data):
