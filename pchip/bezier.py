@@ -38,7 +38,7 @@ from numpy.typing import ArrayLike
 
 from ._core import compiled
 from ._core.css import bezier_slope, bezier_x
-from .validation import check_unit
+from .validation import check_finite, check_unit
 from .validation import real_arrays
 
 __all__ = ["CubicBezier", "bezier_x", "bezier_slope"]
@@ -78,8 +78,7 @@ class CubicBezier:
         names = ("p1x", "p1y", "p2x", "p2y")
         arrays = real_arrays(names, (p1x, p1y, p2x, p2y))
         for name, a in zip(names, arrays):
-            if not np.all(np.isfinite(a)):
-                raise ValueError(f"{name} must be finite; got {name} = {float(a[~np.isfinite(a)].flat[0])!r}")
+            check_finite(name, a)
         check_unit("p1x", arrays[0])
         check_unit("p2x", arrays[2])
         self._points = arrays       # read-only views, checked once

@@ -179,7 +179,8 @@ class CameraPath:
 
     def frame_times(self, fps, max_frames=MAX_FRAMES):
         """T_k = t_first + k / fps for every k with T_k <= t_last (ValueError
-        beyond ``max_frames`` frames, before anything is allocated)."""
+        beyond ``max_frames`` frames, before anything is allocated).  A T_k
+        that rounding puts at most 4 ulps beyond t_last is the last frame, at t_last."""
         fps = float(fps)
         if not (math.isfinite(fps) and fps > 0):
             raise ValueError(f"fps must be a positive number, got {fps!r}")
@@ -190,6 +191,9 @@ class CameraPath:
             raise ValueError(f"{fps:g} fps over {t1 - t0:g} s is more than {max_frames} frames "
                              "(the limit is --max-frames)")
         count = int(math.floor(span)) + 1
+        slack = 4 * np.spacing(max(abs(t0), abs(t1)))
+        while count > 1 and t0 + (count - 1) / fps > t1 + slack:
+            count -= 1
         k = np.arange(count)
         T = np.minimum(t0 + k / fps, t1)
         repeated = np.flatnonzero(np.diff(T) <= 0)

@@ -55,9 +55,12 @@ def bounded_int(low, high):
     return parse
 
 
-def output_file(suffix=None):
-    """An argparse type: a file name to write (``suffix``: the extension it must have)."""
+def output_file(suffix=None, dash_is_stdout=False):
+    """An argparse type: a file name to write (``suffix``: the extension it must have;
+    ``dash_is_stdout``: "-" means standard output, given as None)."""
     def parse(text):
+        if dash_is_stdout and text == "-":
+            return None
         path = Path(text)
         if not text or not path.name or path.name in (".", ".."):
             raise argparse.ArgumentTypeError(f"expected a file name, got {text!r}")
@@ -132,25 +135,31 @@ def _camera(args):
     from .study import publish
     if args.plot or args.animate:
         from .study import camera_figures, figures     # before writing anything: it needs the study extra
-    path = camera.CameraPath(camera.keyframes_from(args.keys))
+    keys = camera.keyframes_from(args.keys)
+    try:
+        path = camera.CameraPath(keys)
+    except ValueError as exc:
+        raise ValueError(f"{args.keys}: {exc}") from None
     text = camera.frames_csv(path, args.fps, args.max_frames)
-    # Check every destination before writing any, so a bad one writes nothing.
-    destinations = [args.output, args.plot, args.plot and args.plot.with_suffix(".pdf"), args.animate]
-    destinations = list(filter(None, destinations))
-    for target in destinations:                 # those whose folder exists first: a refusal creates nothing
-        if target.parent.is_dir():
-            publish.check_writable(target)
-    for target in destinations:
-        publish.make_folder(target.parent)
-        publish.check_writable(target)
-    if args.output:
-        publish.write_text(args.output, text)
-    else:
-        sys.stdout.write(text)
+    if args.output is None and sys.stdout is None:
+        raise ValueError("standard output is closed: give -o FRAMES.csv")
+    # All or nothing: every destination's temporary file is made before any drawing, and
+    # none replaces its file unless all were written; the terminal gets the frames last.
+    files = [(args.output, ".csv", lambda tmp: tmp.write_text(text))] if args.output else []
     if args.plot:
-        figures.save(camera_figures.plot(path, args.fps), args.plot.with_suffix(""))
+        fig = camera_figures.plot(path, args.fps)
+        files += [(args.plot, ".png", lambda tmp: figures.draw_into(fig, tmp, "png")),
+                  (args.plot.with_suffix(".pdf"), ".pdf", lambda tmp: figures.draw_into(fig, tmp, "pdf"))]
     if args.animate:
-        camera_figures.animate(path, args.fps, args.animate)
+        files.append((args.animate, ".gif", lambda tmp: camera_figures.animate(path, args.fps, tmp, atomic=False)))
+    with publish.all_or_nothing([f[0] for f in files], [f[1] for f in files]) as temporaries:
+        for (_, _, write), tmp in zip(files, temporaries):
+            write(tmp)
+    if args.plot:
+        import matplotlib.pyplot as plt
+        plt.close(fig)
+    if not args.output:
+        sys.stdout.write(text)
 
 
 def _out_option(parser, what):
@@ -228,8 +237,8 @@ def build_parser(prog=None):
     p.add_argument("--fps", type=positive_float, default=24.0, help="frames per second (default 24)")
     p.add_argument("--max-frames", type=bounded_int(1, 10 ** 9), default=10_000_000, metavar="N",
                    help="refuse to sample more than N frames (default 1e7, about 2 GB of CSV)")
-    p.add_argument("-o", "--output", metavar="FRAMES.csv", type=output_file(),
-                   help="write the frames here (default: stdout)")
+    p.add_argument("-o", "--output", metavar="FRAMES.csv", type=output_file(dash_is_stdout=True),
+                   help="write the frames here (default, or -: standard output)")
     p.add_argument("--plot", metavar="PATH.png", type=output_file(".png"),
                    help="also draw the path, time warp and zoom speed (PATH.png and PATH.pdf)")
     p.add_argument("--animate", metavar="ZOOM.gif", type=output_file(".gif"),

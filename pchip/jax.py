@@ -79,7 +79,7 @@ from .fusible import reciprocal as _fusible_reciprocal  # noqa: E402
 from .hermite import hermite, hermite_derivative  # noqa: E402
 from .solver import DEFAULT_METHOD, check_method, check_monotone_tangents, solve, solve_hermite  # noqa: E402
 from .piecewise import InverseTables, curve_inverse  # noqa: E402
-from .validation import NotRealError, broadcast, check_unit, real_array  # noqa: E402
+from .validation import NotRealError, broadcast, check_finite, check_unit, real_array  # noqa: E402
 
 __all__ = ["X64_HELP", "require_x64", "JaxBackend", "BACKEND", "COMPILER_OPTIONS", "pchip_value", "inverse_kernel", "inverse",
            "hermite_inverse_kernel", "inverse_hermite", "real_jax_array", "paper_poly3",
@@ -599,6 +599,8 @@ def bezier_parameter(p1x, p2x, x) -> jax.Array:
     args = _float64_broadcast(("p1x", "p2x", "x"), (p1x, p2x, x))
     for name, a in zip(("p1x", "p2x", "x"), args):
         if not isinstance(a, jax.core.Tracer):
-            # NaN progress gives NaN; a control point must be a number
+            # NaN progress gives NaN; a control point must be a number (CubicBezier's words)
+            if name != "x":
+                check_finite(name, a)
             check_unit(name, a, allow_nan=name == "x")
     return _bezier_parameter_jit(*args)

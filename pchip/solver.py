@@ -128,7 +128,7 @@ def inverse_hermite(x1: ArrayLike, x2: ArrayLike, m1: ArrayLike, m2: ArrayLike, 
     """
     args = (x1, x2, m1, m2, y)
     if type(x1) is float and type(x2) is float and type(m1) is float and type(m2) is float \
-            and type(y) is float and (method == "accurate" or method == "fast"):
+            and type(y) is float and type(method) is str and (method == "accurate" or method == "fast"):
         scalars = args
     else:
         check_method(method)
@@ -236,7 +236,7 @@ def inverse(x0: ArrayLike, x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, y: Array
     array([0.  , 0.25, 1.  ])
     """
     if type(x0) is float and type(x1) is float and type(x2) is float and type(x3) is float \
-            and type(y) is float and (method == "accurate" or method == "fast"):
+            and type(y) is float and type(method) is str and (method == "accurate" or method == "fast"):
         return compiled.PCHIP.scalar((x0, x1, x2, x3, y), method == "accurate")
     check_method(method)
     args = (x0, x1, x2, x3, y)

@@ -121,7 +121,7 @@ class Spline:
             raise ValueError("paper_thresholds=True applies to the paper's uniform rules (knots=None)")
         if log and np.any(values <= 0):
             raise ValueError("log=True (LPCHIP) needs strictly positive values")
-        if ends not in (None, "one-sided", "flat"):
+        if ends is not None and (not isinstance(ends, str) or ends not in ("one-sided", "flat")):
             raise ValueError(f"ends must be 'one-sided' or 'flat', got {ends!r}")
         if knots is None and ends == "one-sided":
             raise ValueError("ends='one-sided' needs knots: the uniform form keeps the paper's end rule")
@@ -134,9 +134,11 @@ class Spline:
                 raise ValueError(f"knots and values differ in length: {knots_arr.shape} vs {values.shape}")
             if not np.all(np.isfinite(knots_arr)):
                 raise ValueError("knots must be finite")
-            if np.any(np.diff(knots_arr) <= 0):
+            with np.errstate(over="ignore"):
+                steps = np.diff(knots_arr)
+            if np.any(steps <= 0):
                 raise ValueError("knots must be strictly increasing")
-            if not np.all(np.isfinite(np.diff(knots_arr))):
+            if not np.all(np.isfinite(steps)):
                 raise ValueError("knots must be closer than the double range allows (a step overflows)")
         keys = np.log(values) if log else values
         with np.errstate(over="ignore"):
@@ -227,11 +229,11 @@ class Spline:
         >>> bool(abs(s(2.0) - curve(2.0)) < 1e-15), s.inverse(2.0)
         (True, 1.0)
         """
-        try:
-            c, x = np.asarray(curve.c, dtype=float), np.asarray(curve.x, dtype=float)
-        except AttributeError:
+        from scipy.interpolate import PPoly
+        if not isinstance(curve, PPoly):         # a BPoly has .c and .x too, in another basis
             raise TypeError(f"curve must be a SciPy PPoly (PchipInterpolator, Akima1DInterpolator, "
-                            f"CubicHermiteSpline, ...), got {type(curve).__name__}") from None
+                            f"CubicHermiteSpline, ...), got {type(curve).__name__}")
+        c, x = real_array("curve.c", curve.c), real_array("curve.x", curve.x)
         if c.ndim != 2:
             raise ValueError(f"curve must have scalar values, got coefficients of shape {c.shape}")
         if c.shape[0] > 4:
@@ -243,9 +245,12 @@ class Spline:
         c = np.concatenate([np.zeros((4 - c.shape[0], c.shape[1])), c])
         h = np.diff(x)
         left = c[3]
-        right = ((c[0] * h + c[1]) * h + c[2]) * h + c[3]
-        # Continuity to rounding: within 64 ulps of the pieces' largest term.
-        terms = np.max(np.abs([c[0] * h ** 3, c[1] * h ** 2, c[2] * h, c[3]]), axis=0)
+        with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+            right = ((c[0] * h + c[1]) * h + c[2]) * h + c[3]
+            # Continuity to rounding: within 64 ulps of the pieces' largest term.
+            terms = np.max(np.abs([((c[0] * h) * h) * h, (c[1] * h) * h, c[2] * h, c[3]]), axis=0)
+        if not np.all(np.isfinite(right)):
+            raise ValueError("curve's values overflow the double range between its knots")
         scale = np.maximum(terms[:-1], terms[1:])
         if np.any(np.abs(right[:-1] - left[1:]) > 64 * np.spacing(np.maximum(scale, np.finfo(float).tiny))):
             raise ValueError("curve must be continuous at its knots (a PPoly with jumps is not a Hermite curve)")
@@ -277,10 +282,13 @@ class Spline:
         nan = np.isnan(u)
         if self.values.ndim > 1:              # d curves: a trailing axis of length d
             t, nan = t[..., None], nan[..., None]
-        out = hermite(self._keys[k], self._keys[k + 1], self._m_left[k], self._m_right[k], t)
-        if self.log:
-            # exp(log(v)) may miss v by an ulp: at a key, return the key itself.
-            out = np.where(t == 0, self.values[k], np.where(t == 1, self.values[k + 1], np.exp(out)))
+        # A curve that overshoots the double range (a non-monotone rule between huge keys)
+        # evaluates to +-inf there, as IEEE arithmetic rounds an overflow: no warning.
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = hermite(self._keys[k], self._keys[k + 1], self._m_left[k], self._m_right[k], t)
+            if self.log:
+                # exp(log(v)) may miss v by an ulp: at a key, return the key itself.
+                out = np.where(t == 0, self.values[k], np.where(t == 1, self.values[k + 1], np.exp(out)))
         out = np.where(nan, np.nan, out)
         return out if out.ndim else float(out)
 

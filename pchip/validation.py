@@ -29,11 +29,12 @@ The rules, in short:
 from __future__ import annotations
 
 import decimal
+import math
 import numbers
 
 import numpy as np
 
-__all__ = ["NotRealError", "CONTRACT", "real_float", "real_array", "real_arrays", "broadcast", "check_unit"]
+__all__ = ["NotRealError", "CONTRACT", "real_float", "real_array", "real_arrays", "broadcast", "check_finite", "check_unit"]
 
 
 class NotRealError(TypeError, ValueError):
@@ -52,7 +53,7 @@ CONTRACT = {
     "zero-size array": "a zero-size float64 array",
     "longdouble that float64 holds exactly": "a float or float64 array",
     "longdouble that float64 cannot hold": "ValueError naming the argument",
-    "int beyond the double range (scalar or in a list)": "ValueError naming the argument",
+    "a number beyond the double range (int, Fraction, Decimal; alone or in a list)": "ValueError naming the argument",
     "masked array without masked elements": "as its data",
     "masked array with masked elements": "ValueError naming the argument",
     "complex (scalar, array, or complex128 with zero imaginary part)": "NotRealError naming the argument",
@@ -73,7 +74,7 @@ def real_float(value):
     if isinstance(value, np.generic):            # timedelta64 is an np.integer: read the kind
         kind = value.dtype.kind
         return float(value) if kind in "biu" or (kind == "f" and value.dtype.itemsize <= 8) else None
-    if isinstance(value, numbers.Real):
+    if isinstance(value, (bool, int)):
         try:
             return float(value)
         except OverflowError:       # an int beyond the double range: the array route says so
@@ -90,8 +91,21 @@ def _not_real(name, value, what=None):
     return NotRealError(f"{name} must be a real number or an array of real numbers, got {what}")
 
 
+def _short(v):
+    text = repr(v)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 def _element(name, v):
     """One element of an object array as a float (the scalar rules)."""
+    if isinstance(v, np.ma.MaskedArray):
+        raise _masked(name)
+    if isinstance(v, np.generic):                # NumPy scalars by their kind (timedelta64 is an integer)
+        if v.dtype.kind not in _REAL_KINDS:
+            raise _not_real(name, v, f"an element of dtype {v.dtype}")
+        if v.dtype.kind == "f" and v.dtype.itemsize > 8:
+            return float(_exact_float64(name, np.asarray(v)))
+        return float(v)
     if isinstance(v, (bool, np.bool_)):
         return float(v)
     if isinstance(v, int):
@@ -99,23 +113,44 @@ def _element(name, v):
             return float(v)
         except OverflowError:
             raise _too_big(name, v) from None
-    if isinstance(v, np.longdouble):
-        return float(_exact_float64(name, np.asarray(v)))
+    if isinstance(v, decimal.Decimal) and v.is_snan():
+        raise ValueError(f"{name}: a signalling NaN ({_short(v)}) is not a number to compute with")
     if isinstance(v, (numbers.Real, decimal.Decimal)):
         try:
             f = float(v)
-        except (OverflowError, ValueError):      # a huge Fraction; a signalling NaN
-            raise ValueError(f"{name}: the value {v!r} is beyond the double range") from None
-        if f in (np.inf, -np.inf) and isinstance(v, decimal.Decimal) and v.is_finite():
-            raise ValueError(f"{name}: the value {v!r} is beyond the double range")
+        except OverflowError:                    # a huge Fraction
+            raise ValueError(f"{name}: the value {_short(v)} is beyond the double range") from None
+        if math.isinf(f) and _finite(v):         # Decimal('1e400'), sympy's Float('1e400'), ...
+            raise ValueError(f"{name}: the value {_short(v)} is beyond the double range")
         return f
     raise _not_real(name, v, f"an element of type {type(v).__name__}")
 
 
+def _finite(v):
+    try:
+        return bool(abs(v) < math.inf)
+    except Exception:
+        return False
+
+
+def _masked(name):
+    return ValueError(f"{name} has masked elements: fill them ({name}.filled(np.nan)) or drop them "
+                      f"({name}.compressed()) first")
+
+
+def _has_masked(value, depth=0):
+    """True when a list or tuple holds masked arrays with masked elements (np.asarray would drop the mask)."""
+    if isinstance(value, np.ma.MaskedArray):
+        return bool(np.ma.is_masked(value)) or value is np.ma.masked
+    if isinstance(value, (list, tuple)) and depth < 64:
+        return any(_has_masked(v, depth + 1) for v in value)
+    return False
+
+
 def _exact_float64(name, array):
     """A longdouble array as float64, refused when a value would be rounded."""
-    out = array.astype(np.float64)
     with np.errstate(invalid="ignore", over="ignore"):
+        out = array.astype(np.float64)
         lost = (out.astype(array.dtype) != array) & ~np.isnan(array)
     if np.any(lost):
         raise ValueError(f"{name}: the {array.dtype} value {array[lost].flat[0]!r} is not a double; "
@@ -135,10 +170,13 @@ def real_array(name, value):
     if value is None or isinstance(value, (str, bytes)):
         raise _not_real(name, value)
     if isinstance(value, np.ma.MaskedArray):
-        if np.ma.is_masked(value):
-            raise ValueError(f"{name} is a masked array with masked elements: fill them "
-                             f"({name}.filled(np.nan)) or drop them ({name}.compressed()) first")
+        if np.ma.is_masked(value) or value is np.ma.masked:
+            raise _masked(name)
         value = value.data
+    elif isinstance(value, (list, tuple)) and _has_masked(value):
+        raise _masked(name)
+    elif not isinstance(value, (np.ndarray, np.generic, list, tuple)) and isinstance(value, numbers.Real):
+        return np.array(_element(name, value))   # Fraction, sympy numbers, ...: the scalar rules
     try:
         array = np.asarray(value)
     except Exception:                   # ragged lists and the like
@@ -173,6 +211,14 @@ def broadcast(names, arrays, xp=np):
 def real_arrays(names, values):
     """Float64 arrays of one broadcast shape (read-only views), one per name."""
     return broadcast(names, [real_array(n, v) for n, v in zip(names, values)])
+
+
+def check_finite(name, values):
+    """ValueError naming ``name`` unless every value is finite (a control point must be a number)."""
+    values = np.asarray(values)
+    bad = ~np.isfinite(values)
+    if np.any(bad):
+        raise ValueError(f"{name} must be finite; got {name} = {float(values[bad].flat[0])!r}")
 
 
 def check_unit(name, values, allow_nan=True):

@@ -27,8 +27,12 @@ def _integral(base):
     return float(base).is_integer()
 
 
+#: What a maker returns where its kind cannot denote the base value (the cell does not apply).
+NA = object()
+
+
 def _when(test, make):
-    return lambda b: make(b) if test(b) else None
+    return lambda b: make(b) if test(b) else NA
 
 
 KINDS = {
@@ -61,10 +65,19 @@ KINDS = {
                                lambda b: np.array([b], np.longdouble), "array"),
     "inexact longdouble": ("longdouble that float64 cannot hold",
                            lambda b: (np.longdouble(b) + np.longdouble(1) / 3
-                                      if np.finfo(np.longdouble).nmant > 52 else None), ValueError),
-    "huge int": ("int beyond the double range (scalar or in a list)", lambda b: 10 ** 400, ValueError),
-    "huge int in a list": ("int beyond the double range (scalar or in a list)", lambda b: [b, 10 ** 400],
+                                      if np.finfo(np.longdouble).nmant > 52 else NA), ValueError),
+    "huge int": ("a number beyond the double range (int, Fraction, Decimal; alone or in a list)", lambda b: 10 ** 400, ValueError),
+    "huge int in a list": ("a number beyond the double range (int, Fraction, Decimal; alone or in a list)", lambda b: [b, 10 ** 400],
                            ValueError),
+    "huge Fraction": ("a number beyond the double range (int, Fraction, Decimal; alone or in a list)", lambda b: Fraction(10 ** 400, 3), ValueError),
+    "huge Decimal in a list": ("a number beyond the double range (int, Fraction, Decimal; alone or in a list)", lambda b: [b, Decimal("1e400")], ValueError),
+    "longdouble beyond the double range": ("longdouble that float64 cannot hold",
+                                           lambda b: (np.longdouble("1e400") if np.finfo(np.longdouble).maxexp > 1024
+                                                      else NA), ValueError),
+    "masked arrays in a list": ("masked array with masked elements",
+                                lambda b: [np.ma.masked_array([b], mask=[True])], ValueError),
+    "np.ma.masked in a tuple": ("masked array with masked elements", lambda b: (b, np.ma.masked), ValueError),
+    "timedelta64 in a list": ("datetime64, timedelta64", lambda b: [np.timedelta64(1, "ns"), b], NotRealError),
     "masked, none masked": ("masked array without masked elements",
                             lambda b: np.ma.masked_array([b], mask=[False]), "array"),
     "masked": ("masked array with masked elements", lambda b: np.ma.masked_array([b, b], mask=[False, True]),
@@ -141,7 +154,7 @@ def test_contract_cell(entry, name, kind):
     row, make, outcome = KINDS[kind]
     assert row in CONTRACT
     value = make(bases[name])
-    if value is None:
+    if value is NA:
         pytest.skip(f"{kind} cannot denote {bases[name]!r}")
     arguments = dict(bases, **{name: value})
     with warnings.catch_warnings():
@@ -175,7 +188,7 @@ def test_contract_cell_for_key_arrays(entry, kind):
         "masked, none masked": (lambda b: np.ma.masked_array(b), "ok"),
         "exact longdouble array": (lambda b: np.array(b, np.longdouble), "ok"),
         "inexact longdouble": (lambda b: (np.array(b, np.longdouble) + np.longdouble(1) / 3
-                                          if np.finfo(np.longdouble).nmant > 52 else None), ValueError),
+                                          if np.finfo(np.longdouble).nmant > 52 else NA), ValueError),
         "huge int in a list": (lambda b: b[:-1] + [10 ** 400], ValueError),
         "masked": (lambda b: np.ma.masked_array(b, mask=[0, 0, 1, 0]), ValueError),
         "complex array": (lambda b: np.array(b, complex), NotRealError),
@@ -184,15 +197,18 @@ def test_contract_cell_for_key_arrays(entry, kind):
         "ragged list": (lambda b: [b, b[:2]], NotRealError),
     }
     make, outcome = makers[kind]
+    if entry == "Spline(knots)" and kind == "None":
+        outcome = "ok"                                   # knots=None is the uniform curve, documented
     value = make(base)
-    if value is None:
+    if value is NA:
         pytest.skip("longdouble is float64 here")
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)
         if outcome != "ok":
             _check_refusal(outcome, name, lambda: call(value))
             return
-        assert call(value) == call(np.array(base))
+        want = pchip.Spline([0.0, 1.0, 3.0, 10.0]).inverse(2.0) if value is None else call(np.array(base))
+        assert call(value) == want
 
 
 @pytest.mark.parametrize("entry", list(ENTRY_POINTS))
@@ -247,6 +263,31 @@ def test_values_whose_differences_overflow_are_refused_without_warnings():
             pchip.Spline([-1.7e308, 1.7e308])
 
 
+def test_curves_between_huge_values_warn_never_and_refuse_what_overflows():
+    big = np.finfo(float).max
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match="knots .* overflow"):
+            pchip.Spline([0.0, 1.0], knots=[-1e308, 1e308])
+        assert pchip.Spline([0.0, big, big, 0.0], tangents="regular")(1.5) == np.inf   # the true value overflows
+        with pytest.raises(ValueError, match="ends"):
+            pchip.Spline([0.0, 1.0, 2.0], ends=np.array(["flat"]))
+        with pytest.raises(ValueError, match="method"):
+            pchip.inverse(0.0, 1.0, 2.0, 3.0, 1.5, method=np.array(["fast", "fast"]))
+
+
+def test_from_scipy_takes_power_form_real_curves_only_and_warns_never():
+    from scipy.interpolate import BPoly, CubicHermiteSpline, PchipInterpolator
+    with pytest.raises(TypeError, match="PPoly.*BPoly"):
+        pchip.Spline.from_scipy(BPoly.from_derivatives([0.0, 1.0], [[0.0, 1.0], [1.0, 1.0]]))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(NotRealError, match="curve.c"):
+            pchip.Spline.from_scipy(CubicHermiteSpline([0, 1, 3], [1j, 2 + 1j, 3 + 1j], [1, 1, 1]))
+        wide = PchipInterpolator([0.0, 1e200], [0.0, 1.0])
+        assert pchip.Spline.from_scipy(wide)(0.5e200) == 0.5        # (SciPy itself gives NaN there)
+
+
 def test_an_array_valued_bezier_shows_its_values():
     assert repr(pchip.CubicBezier([0.25, 0.5], 0.1, 0.25, 1.0)).startswith("CubicBezier(array([0.25, 0.5 ])")
 
@@ -266,6 +307,8 @@ def test_jax_contract_cell(entry, kind):
     name, base, call = calls[entry]
     _, make, outcome = KINDS[kind]
     value = make(base)
+    if value is NA:
+        pytest.skip(f"{kind} cannot denote {base!r}")
     if not isinstance(outcome, str):
         _check_refusal(outcome, name, lambda: call(value))
         return
@@ -278,3 +321,7 @@ def test_jax_arguments_that_do_not_broadcast_are_named():
     pj = pytest.importorskip("pchip.jax")
     with pytest.raises(ValueError, match="x0, x1, x2, x3, y do not broadcast.*x0 \\(2,\\)"):
         pj.inverse([0.0, 0.0], [1.0, 1.0, 1.0], 2.0, 3.0, 1.5)
+    with pytest.raises(ValueError, match="p1x must be finite"):          # CubicBezier's words
+        pj.bezier_parameter(np.nan, 0.5, 0.5)
+    with pytest.raises(ValueError, match="p1x must be finite"):
+        pchip.CubicBezier(np.nan, 0.0, 0.5, 1.0)

@@ -46,6 +46,9 @@ CASES = {
     "camera with a missing key file and a new folder": lambda d: ("camera", str(d / "none.json"),
                                                                   "-o", str(d / "new" / "f.csv")),
     "a boolean key time": lambda d: ("camera", str(keys(d, time=True))),
+    "a file name too long": lambda d: ("camera", "flythrough", "-o", str(d / ("x" * 300 + ".csv"))),
+    "figures into a dangling link": lambda d: (os.symlink(d / "gone", d / "link") or "figures",
+                                               "--out", str(d / "link")),
 }
 
 #: What the one-line error of some refusals must say: the user's path, never a temporary name.
@@ -56,6 +59,8 @@ SAYS = {
     "camera into /proc": "error: cannot write /proc/f.csv: ",
     "camera with a missing key file and a new folder": "cannot read {d}/none.json: no such file",
     "a boolean key time": "keyframe 0 time must be a number, got the boolean true",
+    "a file name too long": "name too long",
+    "figures into a dangling link": "cannot create the folder {d}/link: it is a symbolic link to nowhere",
 }
 
 
@@ -112,3 +117,59 @@ def test_a_closed_pipe_and_ctrl_c_are_not_tracebacks(tmp_path):
     assert proc.returncode == 130 and err.strip().splitlines()[-1] == "interrupted", err
     out = tmp_path / "run"
     assert not out.exists() or [p.name for p in out.iterdir()] == []       # no staging folder, no output
+
+
+def test_special_files_are_written_into_never_replaced(tmp_path):
+    """-o into a FIFO (as into /dev/null) writes through it; the FIFO stays a FIFO."""
+    import stat
+    import threading
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    got = []
+    reader = threading.Thread(target=lambda: got.append(fifo.read_bytes()))
+    reader.start()
+    out = run("camera", "flythrough", "-o", str(fifo), cwd=tmp_path)
+    reader.join(timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert stat.S_ISFIFO(fifo.stat().st_mode) and got and got[0].startswith(b"frame,")
+
+
+def test_plot_names_are_the_users_and_outputs_are_all_or_nothing(tmp_path):
+    out = run("camera", "flythrough", "--plot", str(tmp_path / "my.plot.png"), cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["my.plot.pdf", "my.plot.png"]
+    work = tmp_path / "work"
+    (work / "p.pdf").mkdir(parents=True)                 # the plot's PDF cannot be written
+    out = run("camera", "flythrough", "-o", str(work / "new" / "ok.csv"), "--plot", str(work / "p.png"),
+              cwd=tmp_path)
+    assert out.returncode == 1 and out.stdout == "" and f"cannot write {work / 'p.pdf'}" in out.stderr, out
+    assert sorted(p.name for p in work.iterdir()) == ["p.pdf"]          # no CSV, no PNG, no new folder
+
+
+def test_dash_is_standard_output_and_a_closed_one_is_one_line(tmp_path):
+    out = run("camera", "flythrough", "-o", "-", cwd=tmp_path)
+    assert out.returncode == 0 and out.stdout.startswith("frame,") and list(tmp_path.iterdir()) == []
+    closed = subprocess.run(f"{sys.executable} -m pchip camera flythrough >&-", shell=True, cwd=tmp_path,
+                            capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert closed.returncode == 1 and closed.stderr.strip() == "error: standard output is closed: give -o FRAMES.csv"
+
+
+def test_the_last_frame_is_not_invented(tmp_path):
+    path = tmp_path / "short.json"
+    path.write_text(json.dumps({"keyframes": [{"time": 0.0, "position": [0, 0, 0], "target": [1, 0, 0]},
+                                              {"time": 0.9999999999999, "position": [1, 0, 0], "target": [2, 0, 0]}]}))
+    out = run("camera", str(path), "--fps", "1", cwd=tmp_path)
+    assert out.returncode == 0 and len(out.stdout.splitlines()) == 2, out.stdout     # header and frame 0
+
+
+def test_report_writes_both_files_or_neither(tmp_path):
+    import shutil
+    results = tmp_path / "results"
+    results.mkdir()
+    for name in ("section3.json", "machine.json", "timing.json"):
+        shutil.copy(ROOT / "results" / name, results / name)
+    (results / "REPORT.md").write_text("old")
+    (results / "machine.md").mkdir()
+    out = run("report", "--out", str(tmp_path), cwd=tmp_path)
+    assert out.returncode == 1 and "machine.md" in out.stderr and "Traceback" not in out.stderr, out.stderr
+    assert (results / "REPORT.md").read_text() == "old"

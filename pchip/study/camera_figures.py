@@ -61,7 +61,7 @@ LANDMARKS = {1e-15: "proton", 1e-10: "atom", 1e-5: "cell", 1.0: "person", 1.3e7:
              3e11: "Earth orbit", 9.5e15: "light year", 1e21: "Milky Way", 8.8e26: "universe"}
 
 
-def animate(path, fps, out_file, width_px=320, height_px=240):
+def animate(path, fps, out_file, width_px=320, height_px=240, atomic=True):
     """Write a GIF of the zoom to ``out_file``: rings a decade apart at the
     current scale, and a log10 ruler of landmark sizes with the current view
     marked on it."""
@@ -107,8 +107,11 @@ def animate(path, fps, out_file, width_px=320, height_px=240):
 
     anim = FuncAnimation(fig, draw, frames=k.size, blit=False)
     try:
-        with replacing(out_file, suffix=".gif") as tmp:
-            anim.save(tmp, writer=PillowWriter(fps=fps))
+        if atomic:
+            with replacing(out_file, suffix=".gif") as tmp:
+                anim.save(tmp, writer=PillowWriter(fps=fps))
+        else:                                  # out_file is the caller's temporary file
+            anim.save(out_file, writer=PillowWriter(fps=fps))
     finally:
         plt.close(fig)
     return Path(out_file)

@@ -247,17 +247,26 @@ FIGURES = {
 }
 
 
+#: No dates, no versions: the same figure gives the same bytes.
+_METADATA = {"png": {"Software": None}, "pdf": {"CreationDate": None, "ModDate": None, "Producer": None,
+                                               "Creator": None}}
+
+
+def draw_into(fig, path, ext):
+    """Write ``fig`` deterministically into ``path`` (a temporary file of the caller) as ``ext``."""
+    with plt.style.context(STYLE):
+        fig.savefig(path, format=ext, metadata=_METADATA[ext])
+
+
 def save(fig, stem):
     """Write ``stem``.png and ``stem``.pdf deterministically (no dates), atomically."""
     stem = Path(stem)
     stem.parent.mkdir(parents=True, exist_ok=True)
-    meta = {"png": {"Software": None}, "pdf": {"CreationDate": None, "ModDate": None, "Producer": None,
-                                                "Creator": None}}
     written = []
     try:
         for ext in ("png", "pdf"):
-            with replacing(stem.with_suffix("." + ext), suffix="." + ext) as tmp, plt.style.context(STYLE):
-                fig.savefig(tmp, format=ext, metadata=meta[ext])
+            with replacing(stem.with_suffix("." + ext), suffix="." + ext) as tmp:
+                draw_into(fig, tmp, ext)
             written.append(stem.with_suffix("." + ext))
     finally:
         plt.close(fig)

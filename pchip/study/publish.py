@@ -12,13 +12,16 @@ loop of links is refused.
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
+import shutil
+import stat
 import tempfile
 import threading
 from pathlib import Path
 
-__all__ = ["replacing", "write_text", "write_bytes", "write_json", "check_writable", "make_folder", "INTERRUPTED",
+__all__ = ["replacing", "write_text", "write_bytes", "write_json", "check_writable", "make_folder", "make_folders", "all_or_nothing", "INTERRUPTED",
            "raise_if_interrupted"]
 
 #: Set by the command line's SIGINT handler: an interrupt that Python had to
@@ -46,8 +49,10 @@ def _target(path):
         target = Path(os.path.realpath(path, strict=True))
     except FileNotFoundError:                     # a new file, or a dangling link: written through
         target = Path(os.path.realpath(path))
-    except OSError:
-        raise OSError(f"cannot write {path}: a loop of symbolic links") from None
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            raise OSError(f"cannot write {path}: a loop of symbolic links") from None
+        raise OSError(f"cannot write {path}: {_reason(exc)}") from None
     if target.is_dir():
         raise IsADirectoryError(f"cannot write {path}: it is a directory")
     if not target.parent.is_dir():
@@ -63,6 +68,11 @@ def replacing(path, suffix=".tmp"):
     the format from it).
     """
     target = _target(path)
+    if target.exists() and not stat.S_ISREG(target.stat().st_mode):
+        # /dev/null, a FIFO, a terminal: written into, never replaced by a file.
+        with _into_special(path, target, suffix) as tmp:
+            yield tmp
+        return
     mode = (target.stat().st_mode & 0o7777) if target.exists() else 0o666 & ~_umask()
     try:
         fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=suffix)
@@ -83,6 +93,41 @@ def replacing(path, suffix=".tmp"):
         raise
 
 
+@contextlib.contextmanager
+def _into_special(path, target, suffix):
+    """Yield a temporary path elsewhere; its bytes are written into the special file ``target``."""
+    folder = tempfile.mkdtemp(prefix="pchip-")
+    tmp = Path(folder) / f"out{suffix}"
+    try:
+        yield tmp
+        data = tmp.read_bytes() if tmp.exists() else b""
+        try:
+            with open(target, "wb") as f:
+                f.write(data)
+        except OSError as exc:
+            raise OSError(f"cannot write {path}: {_reason(exc)}") from None
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def all_or_nothing(paths, suffixes=None):
+    """Temporary paths for several files that replace theirs only when all were written.
+
+    The missing folders are created, and every temporary file, before the
+    block runs (so an unwritable destination is found before any work); none
+    replaces its file unless the whole block succeeds, and a refusal removes
+    the folders it created."""
+    suffixes = suffixes or [Path(p).suffix or ".tmp" for p in paths]
+    created = make_folders(sorted({Path(p).parent for p in paths}))
+    try:
+        with contextlib.ExitStack() as stack:
+            yield [stack.enter_context(replacing(p, s)) for p, s in zip(paths, suffixes)]
+    except BaseException:
+        _remove_empty(created)
+        raise
+
+
 def _reason(exc):
     """An OSError's reason without its file names (its strerror, lower case)."""
     text = exc.strerror or str(exc)
@@ -95,11 +140,34 @@ def make_folder(path):
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise NotADirectoryError(f"cannot write into {path}: it is a file, not a folder")
+    if path.is_symlink() and not path.exists():
+        raise FileNotFoundError(f"cannot create the folder {path}: it is a symbolic link to nowhere "
+                                f"(or a loop of them)")
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OSError(f"cannot create the folder {path}: {_reason(exc)}") from None
     return path
+
+
+def make_folders(paths):
+    """:func:`make_folder` for several folders; on a refusal, the folders it created are removed again."""
+    created = []
+    try:
+        for path in paths:
+            missing = [p for p in [Path(path), *Path(path).parents] if not p.exists() and not p.is_symlink()]
+            created.extend(reversed(missing))
+            make_folder(path)
+    except OSError:
+        _remove_empty(created)
+        raise
+    return created
+
+
+def _remove_empty(folders):
+    for folder in reversed(folders):
+        with contextlib.suppress(OSError):
+            folder.rmdir()
 
 
 def write_bytes(path, data):

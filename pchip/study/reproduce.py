@@ -217,8 +217,10 @@ def _render(source, target):
     except (KeyError, TypeError, IndexError, ValueError) as exc:
         raise ValueError(f"{results} does not hold the results of `python -m pchip reproduce` "
                          f"(missing or malformed: {exc}); rerun it") from None
-    written = [write_text(paths.results(target) / "REPORT.md", text),
-               write_text(paths.results(target) / "machine.md", machine_text)]
+    written = [paths.results(target) / "REPORT.md", paths.results(target) / "machine.md"]
+    with publish.all_or_nothing(written) as (report_tmp, machine_tmp):   # both or neither
+        report_tmp.write_text(text, encoding="utf-8")
+        machine_tmp.write_text(machine_text, encoding="utf-8")
     return written
 
 
