@@ -206,8 +206,22 @@ class JaxBackend:
 
     @staticmethod
     def searchsorted(sorted_keys, v):
-        """On the doubles' ordered bit patterns: XLA compares subnormals as 0."""
-        return jnp.searchsorted(_ordered(sorted_keys), _ordered(v), side="left")
+        """On the doubles' ordered bit patterns (XLA compares subnormals as 0): a binary
+        search that converts only the keys it visits, O(log n) per query, where converting
+        the whole table first would make one query cost a pass over every key."""
+        sorted_keys = jnp.asarray(sorted_keys)
+        n = sorted_keys.shape[0]
+        target = _ordered(jnp.asarray(v))
+
+        def step(_, bounds):
+            lo, hi = bounds
+            mid = (lo + hi) // 2
+            below = _ordered(sorted_keys[jnp.minimum(mid, n - 1)]) < target     # side="left"
+            active = lo < hi
+            return jnp.where(active & below, mid + 1, lo), jnp.where(active & ~below, mid, hi)
+
+        bounds = (jnp.zeros(target.shape, jnp.int64), jnp.full(target.shape, n, jnp.int64))
+        return lax.fori_loop(0, int(n).bit_length(), step, bounds)[0]
 
     @staticmethod
     def divide(a, b):

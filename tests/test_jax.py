@@ -173,3 +173,16 @@ def test_importing_pchip_jax_changes_no_jax_setting():
     import sys
     out = subprocess.run([sys.executable, "-c", _MANNERS], capture_output=True, text=True)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+def test_the_segment_search_is_numpys_over_the_whole_range():
+    """The JAX binary search on ordered bits (one query does not touch every key) equals
+    np.searchsorted, subnormal keys, signed zeros and infinite targets included."""
+    from pchip.jax import BACKEND
+    rng = np.random.default_rng(1)
+    for n in [1, 2, 3, 7, 8, 9, 1000]:
+        a = rng.normal(size=n) * 10.0 ** rng.integers(-320, 300, n)
+        a[rng.integers(0, n)] = 0.0
+        a = np.sort(a)
+        v = np.concatenate([a, rng.normal(size=300) * 10.0 ** rng.integers(-320, 300, 300), [-0.0, np.inf, -np.inf]])
+        assert np.array_equal(np.asarray(BACKEND.searchsorted(a, v)), np.searchsorted(a, v, side="left")), n
