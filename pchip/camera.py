@@ -35,7 +35,7 @@ import numpy as np
 from .spline import Spline
 
 __all__ = ["MAX_FRAMES", "HEADER", "EXAMPLES", "Keyframes", "parse_keyframes", "load_keyframes", "example_keyframes",
-           "CameraPath", "FrameTimeWarning", "frames_csv", "zoom_speeds", "keyframes_from"]
+           "CameraPath", "FrameTimeWarning", "VELOCITY_HEADER", "frames_csv", "zoom_speeds", "keyframes_from"]
 
 #: The most frames one call samples (a CSV of 10^7 rows is about 2 GB).
 MAX_FRAMES = 10_000_000
@@ -217,23 +217,41 @@ class CameraPath:
             "scale": self.scale(u),
         }
 
+    def velocity(self, u):
+        """The camera's velocity dposition/dT at u, (n, 3): position'(u) / time'(u).  Where the
+        time channel is flat (its end tangents are 0 in the paper's rule) the limit
+        position''(u) / time''(u) (both first derivatives vanish there), or 0."""
+        dp, dt = self.position(u, 1), self.time(u, 1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = dp / dt[..., None]
+            limit = self.position(u, 2) / self.time(u, 2)[..., None]
+        limit = np.where(np.isfinite(limit), limit, 0.0)
+        return np.where((dt != 0)[..., None], ratio, limit)
+
     def frames(self, fps, max_frames=MAX_FRAMES):
         """(frame numbers, times, channels) for every frame at ``fps``."""
         k, T = self.frame_times(fps, max_frames)
         return k, T, self.sample(T)
 
 
-def frames_csv(path: CameraPath, fps, max_frames=MAX_FRAMES):
-    """The CSV text of every frame (header of :data:`HEADER`)."""
+#: The extra columns of ``frames_csv(..., velocity=True)``.
+VELOCITY_HEADER = ("velocity_x", "velocity_y", "velocity_z")
+
+
+def frames_csv(path: CameraPath, fps, max_frames=MAX_FRAMES, velocity=False):
+    """The CSV text of every frame (header of :data:`HEADER`, then :data:`VELOCITY_HEADER` with
+    ``velocity``: the position's derivative in time, from the curves' derivatives, in units per second)."""
     k, T, ch = path.frames(fps, max_frames)
+    v = path.velocity(ch["u"]) if velocity else None
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(HEADER)
+    w.writerow(HEADER + (VELOCITY_HEADER if velocity else ()))
     for i in range(k.size):
         w.writerow([int(k[i]), repr(float(T[i])), repr(float(ch["u"][i])),
-                    *(repr(float(v)) for v in ch["position"][i]),
-                    *(repr(float(v)) for v in ch["target"][i]),
-                    repr(float(ch["roll"][i])), repr(float(ch["scale"][i]))])
+                    *(repr(float(x)) for x in ch["position"][i]),
+                    *(repr(float(x)) for x in ch["target"][i]),
+                    repr(float(ch["roll"][i])), repr(float(ch["scale"][i])),
+                    *((repr(float(x)) for x in v[i]) if velocity else ())])
     return buf.getvalue()
 
 

@@ -140,7 +140,7 @@ def _camera(args):
         path = camera.CameraPath(keys)
     except ValueError as exc:
         raise ValueError(f"{args.keys}: {exc}") from None
-    text = camera.frames_csv(path, args.fps, args.max_frames)
+    text = camera.frames_csv(path, args.fps, args.max_frames, velocity=args.velocity)
     if args.output is None and sys.stdout is None:
         raise ValueError("standard output is closed: give -o FRAMES.csv")
     # All or nothing: every destination's temporary file is made before any drawing, and
@@ -239,6 +239,9 @@ def build_parser(prog=None):
                    help="refuse to sample more than N frames (default 1e7, about 2 GB of CSV)")
     p.add_argument("-o", "--output", metavar="FRAMES.csv", type=output_file(dash_is_stdout=True),
                    help="write the frames here (default, or -: standard output)")
+    p.add_argument("--velocity", action="store_true",
+                   help="add the columns velocity_x, velocity_y, velocity_z: the position's derivative "
+                        "in time (units per second), from the curves' derivatives")
     p.add_argument("--plot", metavar="PATH.png", type=output_file(".png"),
                    help="also draw the path, time warp and zoom speed (PATH.png and PATH.pdf)")
     p.add_argument("--animate", metavar="ZOOM.gif", type=output_file(".gif"),

@@ -46,6 +46,8 @@ keys) are computed once, at construction.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -80,6 +82,11 @@ class Spline:
         Without knots: apply the paper's absolute thresholds (a tangent is 0
         where |d| or |Delta| is below 1e-20, Fig. 11).  The default, False,
         is scale-free.
+    extrapolate : {"hold", True, False}
+        Outside the knots: hold the end values (the default: the paper's and
+        the camera's use, a time before the first key is the first key), or
+        as SciPy: continue the end cubics (True) or NaN (False).  Each call
+        of the curve and :meth:`integrate` may override it.
 
     Raises
     ------
@@ -103,10 +110,12 @@ class Spline:
     """
 
     def __init__(self, values: ArrayLike, knots: ArrayLike | None = None, tangents: str = "monotone",
-                 log: bool = False, ends: str | None = None, paper_thresholds: bool = False) -> None:
+                 log: bool = False, ends: str | None = None, paper_thresholds: bool = False,
+                 extrapolate: bool | str = "hold", axis: int = 0) -> None:
         values = np.array(real_array("values", values), dtype=float)   # a copy
-        if values.ndim not in (1, 2):
-            raise ValueError(f"values must have shape (n,) or (n, d), got shape {values.shape}")
+        if values.ndim == 0:
+            raise ValueError("values must have at least one axis (the keys), got a scalar")
+        values, self._trailing, self.axis = _keys_first(values, axis)
         if values.shape[0] < 2:
             raise ValueError(f"need at least two keys, got {values.shape[0]}")
         if not np.all(np.isfinite(values)):
@@ -155,10 +164,14 @@ class Spline:
         if not (np.all(np.isfinite(m_left)) and np.all(np.isfinite(m_right))):
             raise ValueError("the tangents overflow the double range (keys too far apart for their "
                              "knots): scale the values down")
-        self._finish(values, knots_arr, knots is None, tangents, ends, bool(log), keys, m_left, m_right)
+        self._finish(values, knots_arr, knots is None, tangents, ends, bool(log), keys, m_left, m_right,
+                     _check_extrapolate(extrapolate))
 
-    def _finish(self, values, knots, uniform, tangents, ends, log, keys, m_left, m_right):
+    def _finish(self, values, knots, uniform, tangents, ends, log, keys, m_left, m_right, extrapolate="hold"):
         """Store the curve and compute, once, what evaluation and the inverse need."""
+        self.extrapolate = extrapolate
+        if not hasattr(self, "_trailing"):
+            self._trailing, self.axis = (None if values.ndim == 1 else values.shape[1:]), 0
         self.values, self.knots, self.uniform = values, knots, uniform
         self.tangents, self.ends, self.log = tangents, ends, log
         self._keys, self._m_left, self._m_right, self._h = keys, m_left, m_right, np.diff(knots)
@@ -262,7 +275,11 @@ class Spline:
         noise = 64 * np.spacing(np.maximum(terms, np.finfo(float).tiny))
         m_right = np.where(np.abs(m_right) <= noise, 0.0, m_right)
         self = cls.__new__(cls)
-        self._finish(keys.copy(), x.copy(), False, "given", "given", False, keys.copy(), m_left, m_right)
+        extrapolate = getattr(curve, "extrapolate", True)
+        if isinstance(extrapolate, str):
+            raise ValueError(f"curve has extrapolate={extrapolate!r}: Spline extrapolates True, False or 'hold'")
+        self._finish(keys.copy(), x.copy(), False, "given", "given", False, keys.copy(), m_left, m_right,
+                     bool(extrapolate))
         return self
 
     def __repr__(self):
@@ -274,23 +291,127 @@ class Spline:
         k = np.clip(np.searchsorted(self.knots, u, side="right") - 1, 0, self.knots.size - 2)
         return k
 
-    def __call__(self, u):
+    def __call__(self, u, nu=0, extrapolate=None):
+        """The curve (``nu=0``) or its ``nu``-th derivative in u at ``u``.
+
+        ``extrapolate`` (default: the curve's own, see the constructor):
+        ``"hold"`` holds the end values (derivatives 0) outside the knots,
+        True continues the end cubics (SciPy's), False gives NaN there.  For
+        LPCHIP the derivatives are those of exp(PCHIP(log v)), by the chain rule.
+        """
         u = real_array("u", u)
-        uc = np.clip(u, self.knots[0], self.knots[-1])
-        k = self._segment(uc)
+        nu = _check_nu(nu)
+        mode = self._mode(extrapolate)
+        inside = (u >= self.knots[0]) & (u <= self.knots[-1])
+        uc = np.clip(u, self.knots[0], self.knots[-1]) if mode == "hold" else u
+        k = self._segment(np.clip(u, self.knots[0], self.knots[-1]))
         t = (uc - self.knots[k]) / self._h[k] if not self.uniform else uc - self.knots[k]
-        nan = np.isnan(u)
+        nan = np.isnan(u) | (~inside if mode is False else False)
+        held = (~inside & ~np.isnan(u)) if mode == "hold" else np.zeros(u.shape, bool)
+        h = self._h[k]
         if self.values.ndim > 1:              # d curves: a trailing axis of length d
-            t, nan = t[..., None], nan[..., None]
+            t, nan, held, h = t[..., None], nan[..., None], held[..., None], h[..., None]
         # A curve that overshoots the double range (a non-monotone rule between huge keys)
         # evaluates to +-inf there, as IEEE arithmetic rounds an overflow: no warning.
         with np.errstate(over="ignore", invalid="ignore"):
-            out = hermite(self._keys[k], self._keys[k + 1], self._m_left[k], self._m_right[k], t)
-            if self.log:
+            x1, x2, m1, m2 = self._keys[k], self._keys[k + 1], self._m_left[k], self._m_right[k]
+            if nu == 0 or self.log:
+                out = hermite(x1, x2, m1, m2, t)
+            if self.log and nu == 0:
                 # exp(log(v)) may miss v by an ulp: at a key, return the key itself.
                 out = np.where(t == 0, self.values[k], np.where(t == 1, self.values[k + 1], np.exp(out)))
-        out = np.where(nan, np.nan, out)
+            elif nu > 0:
+                p = _power_derivatives(x1, x2, m1, m2, t, h, nu)
+                out = _exp_derivative(np.exp(out), p, nu) if self.log else p[nu - 1]
+                out = np.where(held, 0.0, out)
+        out = self._shaped(np.where(nan, np.nan, out), u.ndim)
         return out if out.ndim else float(out)
+
+    def _shaped(self, out, x_ndim):
+        """Evaluations of shape x + (d,) in SciPy's shape: values.shape[:axis] + x + values.shape[axis + 1:]."""
+        if self._trailing is None:
+            return out
+        out = out.reshape(out.shape[:x_ndim] + self._trailing)
+        return np.moveaxis(out, list(range(x_ndim)), list(range(self.axis, self.axis + x_ndim)))
+
+    def derivative(self, nu=1):
+        """The ``nu``-th derivative in u as a :class:`~pchip.polynomial_curve.PiecewisePolynomial`
+        (extrapolated as this curve is); for LPCHIP, a curve that evaluates this one's derivatives."""
+        nu = _check_nu(nu)
+        if self.log:
+            return _LogDerivative(self, nu)
+        return self._polynomial().derivative(nu)
+
+    def antiderivative(self, nu=1):
+        """The ``nu``-th antiderivative (0 at the first knot), a piecewise polynomial; that of a
+        positive curve is monotone and has an inverse."""
+        nu = _check_nu(nu)
+        if self.log:
+            raise ValueError("an LPCHIP curve has no antiderivative in closed form: use integrate(a, b)")
+        return self._polynomial().antiderivative(nu)
+
+    def _polynomial(self):
+        from .polynomial_curve import from_hermite
+        return from_hermite(self.knots, self._keys, self._m_left, self._m_right, self.extrapolate,
+                            self._trailing, self.axis)
+
+    def _mode(self, extrapolate):
+        return self.extrapolate if extrapolate is None else _check_extrapolate(extrapolate)
+
+    def integrate(self, a, b, extrapolate=None):
+        """The integral of the curve over [a, b] (b < a gives the negative), as SciPy's.
+
+        Outside the knots the ``extrapolate`` rule applies: held end values,
+        the continued end cubics (True), or NaN (False).  Each segment's
+        integral is taken in closed form -- over a whole segment
+        h ((x1 + x2) / 2 + (m1 - m2) / 12) -- and the pieces summed exactly
+        rounded (``math.fsum``); for LPCHIP, Gauss-Legendre quadrature of
+        exp(PCHIP) on pieces short enough for double precision.
+        """
+        a, b = (_scalar_bound(name, v) for name, v in (("a", a), ("b", b)))
+        mode = self._mode(extrapolate)
+        if self.values.ndim > 1:
+            return self._shaped(np.array([_one_curve(self, j).integrate(a, b, mode)
+                                          for j in range(self.values.shape[1])]), 0)
+        if b < a:
+            return -self.integrate(b, a, mode)
+        if math.isnan(a) or math.isnan(b):
+            return math.nan
+        lo, hi = float(self.knots[0]), float(self.knots[-1])
+        if mode is False and (a < lo or b > hi):
+            return math.nan
+        parts = []
+        if a < lo:                                   # left of the knots
+            parts.append(float(self.values[0]) * (min(b, lo) - a) if mode == "hold"
+                         else self._piece(0, a, min(b, lo)))
+        if b > hi:
+            parts.append(float(self.values[-1]) * (b - max(a, hi)) if mode == "hold"
+                         else self._piece(self.knots.size - 2, max(a, hi), b))
+        a_in, b_in = max(a, lo), min(b, hi)
+        if a_in < b_in:
+            k0 = int(self._segment(np.array(a_in)))
+            k1 = int(self._segment(np.array(b_in)))
+            if b_in == self.knots[k1] and k1 > k0:
+                k1 -= 1
+            for k in range(k0, k1 + 1):
+                parts.append(self._piece(k, max(a_in, float(self.knots[k])), min(b_in, float(self.knots[k + 1]))))
+        return math.fsum(parts)
+
+    def _piece(self, k, a, b):
+        """The integral over [a, b] of segment k's cubic (continued beyond the segment where asked)."""
+        x1, x2, m1, m2 = (float(v[k]) for v in (self._keys, self._keys[1:], self._m_left, self._m_right))
+        h = float(self._h[k])
+        ta, tb = (a - float(self.knots[k])) / h, (b - float(self.knots[k])) / h
+        if self.log:
+            return h * _exp_cubic_integral(x1, x2, m1, m2, ta, tb)
+        if ta == 0.0 and tb == 1.0:
+            return h * ((x1 + x2) / 2.0 + (m1 - m2) / 12.0)
+        d = x2 - x1
+        c2, c3 = 3.0 * d - 2.0 * m1 - m2, m1 + m2 - 2.0 * d
+
+        def primitive(t):
+            return t * (x1 + t * (m1 / 2.0 + t * (c2 / 3.0 + t * (c3 / 4.0))))
+        return h * (primitive(tb) - primitive(ta))
 
     def is_monotone(self):
         """True when the keys never change direction and the tangents are monotone
@@ -315,7 +436,8 @@ class Spline:
         """The :class:`InverseTables` of this curve (read-only arrays)."""
         return self._tables
 
-    def inverse(self, y: ArrayLike, *, method: str = DEFAULT_METHOD, backend: str = "numpy"):
+    def inverse(self, y: ArrayLike, *, method: str = DEFAULT_METHOD, backend: str = "numpy",
+                extrapolate=None):
         """The u with s(u) = y (see the module docstring for the clamping rule).
 
         Parameters
@@ -358,6 +480,73 @@ class Spline:
         if backend not in ("numpy", "jax"):
             raise ValueError(f"backend must be 'numpy' or 'jax', got {backend!r}")
         self._check_invertible()
+        mode = self._mode(extrapolate)
+        u = self._inverse_held(y, method, backend)
+        if mode == "hold":
+            return u
+        if backend == "jax":
+            import jax.numpy as jnp
+            if mode is True:
+                raise ValueError("backend='jax' inverts with extrapolate='hold' or False; use NumPy for True")
+            yj = jnp.asarray(y, dtype=jnp.float64)
+            return jnp.where(self._beyond(yj, jnp), jnp.nan, u)
+        y = real_array("y", y)
+        beyond = self._beyond(y, np)
+        if not np.any(beyond):
+            return u
+        u = np.array(u, dtype=float)
+        u[beyond] = np.nan if mode is False else [self._continued_root(float(v)) for v in y[beyond]]
+        return u if u.ndim else float(u)
+
+    def _beyond(self, y, xp):
+        """y outside the curve's range [min(keys), max(keys)] (for LPCHIP, of the values)."""
+        lo, hi = sorted((float(self.values[0]), float(self.values[-1])))
+        return (y < lo) | (y > hi)
+
+    def _continued_root(self, y):
+        """The u beyond the knots where the continued end cubic reaches y before it turns; NaN if it does not."""
+        target = math.log(y) if self.log else y
+        if self.log and not y > 0:
+            return math.nan
+        keys = self._keys
+        increasing = keys[-1] >= keys[0]
+        right = (target > keys[-1]) == increasing
+        k = self.knots.size - 2 if right else 0
+        x1, x2, m1, m2 = (float(a[k]) for a in (keys, keys[1:], self._m_left, self._m_right))
+        d = x2 - x1
+        c2, c3 = 3.0 * d - 2.0 * m1 - m2, m1 + m2 - 2.0 * d
+
+        def p(t):
+            return x1 + t * (m1 + t * (c2 + t * c3))
+        start = 1.0 if right else 0.0
+        # The monotone branch ends at the nearest critical point beyond the end (a root of p').
+        turns = [r.real for r in np.roots([3.0 * c3, 2.0 * c2, m1]) if abs(r.imag) < 1e-12] if (c3 or c2) else []
+        beyond = [r for r in turns if (r > start if right else r < start)]
+        limit = min(beyond, key=lambda r: abs(r - start)) if beyond else (math.inf if right else -math.inf)
+        sign = 1.0 if (p(start + (1e-9 if right else -1e-9)) - p(start)) * (1 if right else -1) >= 0 else -1.0
+        if math.isfinite(limit):
+            far = limit
+        else:
+            far = start
+            step = 1.0
+            while (p(far) - target) * (sign if right else -sign) < 0 and abs(far) < 1e300:
+                far = start + (step if right else -step)
+                step *= 2.0
+        if (p(far) - target) * (p(start) - target) > 0:
+            return math.nan                          # the cubic turns before it reaches y
+        lo, hi = sorted((start, far))
+        for _ in range(2200):
+            mid = lo + (hi - lo) / 2
+            if mid in (lo, hi):
+                break
+            if (p(mid) - target) * (p(lo) - target) > 0:
+                lo = mid
+            else:
+                hi = mid
+        t = lo if abs(p(lo) - target) <= abs(p(hi) - target) else hi
+        return float(self.knots[k] + self._h[k] * t)
+
+    def _inverse_held(self, y, method, backend):
         if backend == "jax":
             from . import jax as pj
             y = pj.real_jax_array("y", y)
@@ -425,6 +614,107 @@ class Spline:
         if y.ndim == 0:
             return int(k[0]), float(t[0])
         return k.astype(np.int64).reshape(y.shape), t.reshape(y.shape)
+
+
+class _LogDerivative:
+    """The ``nu``-th derivative of an LPCHIP curve, exp(PCHIP(log v)), by the chain rule."""
+
+    def __init__(self, curve, nu):
+        self._curve, self._nu = curve, nu
+
+    def __repr__(self):
+        return f"derivative {self._nu} of {self._curve!r}"
+
+    def __call__(self, u, nu=0):
+        return self._curve(u, nu=self._nu + _check_nu(nu))
+
+    def derivative(self, nu=1):
+        return _LogDerivative(self._curve, self._nu + _check_nu(nu))
+
+
+def _keys_first(values, axis):
+    """(values as (n,) or (n, d), the trailing shape to restore or None, the axis) for keys along ``axis``."""
+    if isinstance(axis, (bool, np.bool_)) or not isinstance(axis, (int, np.integer)):
+        raise ValueError(f"axis must be an integer, got {axis!r}")
+    if not -values.ndim <= axis < values.ndim:
+        raise ValueError(f"axis {axis} is out of range for values of shape {values.shape}")
+    axis = int(axis) % values.ndim
+    moved = np.moveaxis(values, axis, 0)
+    if moved.ndim == 1:
+        return moved, None, axis
+    trailing = moved.shape[1:]
+    return np.ascontiguousarray(moved.reshape(moved.shape[0], -1)), trailing, axis
+
+
+def _check_nu(nu):
+    if isinstance(nu, (bool, np.bool_)) or not isinstance(nu, (int, np.integer)) or nu < 0:
+        raise ValueError(f"nu must be a non-negative integer (the order of the derivative), got {nu!r}")
+    return int(nu)
+
+
+def _check_extrapolate(extrapolate):
+    if isinstance(extrapolate, (bool, np.bool_)):
+        return bool(extrapolate)
+    if isinstance(extrapolate, str) and extrapolate == "hold":
+        return "hold"
+    raise ValueError(f"extrapolate must be True, False or 'hold', got {extrapolate!r}")
+
+
+def _scalar_bound(name, value):
+    value = real_array(name, value)
+    if value.ndim:
+        raise ValueError(f"{name} must be a scalar (an integration bound), got shape {value.shape}")
+    return float(value)
+
+
+def _power_derivatives(x1, x2, m1, m2, t, h, nu):
+    """The derivatives in u of the segment's cubic at t, orders 1..3 (and 0 beyond 3), u = u_k + h t."""
+    d = x2 - x1
+    c2, c3 = 3.0 * d - 2.0 * m1 - m2, m1 + m2 - 2.0 * d
+    first = (m1 + t * (2.0 * c2 + t * (3.0 * c3))) / h
+    second = (2.0 * c2 + t * (6.0 * c3)) / h / h
+    third = 6.0 * c3 / h / h / h * np.ones_like(t)
+    return [first, second, third] + [np.zeros_like(first)] * max(0, nu - 3)
+
+
+def _exp_derivative(value, p, nu):
+    """The nu-th derivative of exp(P) from exp(P) and the first three derivatives of P
+    (Faa di Bruno's formula; P is cubic, so nothing beyond)."""
+    p1, p2, p3 = p[0], p[1], p[2]
+    if nu == 1:
+        return value * p1
+    if nu == 2:
+        return value * (p2 + p1 * p1)
+    if nu == 3:
+        return value * (p3 + 3.0 * p1 * p2 + p1 ** 3)
+    raise ValueError(f"LPCHIP derivatives are given up to nu = 3, got nu = {nu}")
+
+
+#: Gauss-Legendre nodes and weights on [0, 1] for the integrals of exp(PCHIP).
+_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(20)
+_GL_NODES, _GL_WEIGHTS = (_GL_NODES + 1.0) / 2.0, _GL_WEIGHTS / 2.0
+
+
+def _exp_cubic_integral(x1, x2, m1, m2, ta, tb):
+    """The integral of exp(P(t)) over [ta, tb], P the Hermite cubic, by 20-point Gauss-Legendre
+    on pieces over which P changes by at most about 1/2 (where 20 nodes reach double precision)."""
+    reach = max(1.0, abs(ta), abs(tb))
+    d = x2 - x1
+    slope_bound = abs(m1) + 2.0 * abs(3.0 * d - 2.0 * m1 - m2) * reach + 3.0 * abs(m1 + m2 - 2.0 * d) * reach ** 2
+    pieces = int(min(4096, max(1, math.ceil(2.0 * slope_bound * (tb - ta)))))
+    edges = np.linspace(ta, tb, pieces + 1)
+    width = np.diff(edges)[:, None]
+    t = edges[:-1, None] + width * _GL_NODES
+    return math.fsum((np.exp(hermite(x1, x2, m1, m2, t)) * _GL_WEIGHTS * width).ravel())
+
+
+def _one_curve(spline, j):
+    """Curve j of a Spline of d curves, as a Spline of its own (the same tables)."""
+    one = Spline.__new__(Spline)
+    one._finish(spline.values[:, j].copy(), spline.knots, spline.uniform, spline.tangents, spline.ends, spline.log,
+                spline._keys[:, j].copy(), spline._m_left[:, j].copy(), spline._m_right[:, j].copy(),
+                spline.extrapolate)
+    return one
 
 
 def _columns(h, keys):

@@ -184,3 +184,25 @@ def test_a_refused_key_names_the_file(tmp_path):
     r = run(str(keys))
     assert r.returncode == 1 and str(keys) in r.stderr and "keyframe 1 (0.0)" in r.stderr
     assert "np.float64" not in r.stderr
+
+
+def test_velocity_is_the_derivative_of_the_sampled_positions():
+    """--velocity: dposition/dT from the curves' derivatives, against central differences of the
+    positions themselves (the time channel's flat ends included, where the limit is taken)."""
+    from pchip import camera
+    path = camera.CameraPath(camera.example_keyframes("flythrough"))
+    t0, t1 = path.keys.times[0], path.keys.times[-1]
+    T = np.linspace(t0, t1, 41)
+    h = 1e-5 * (t1 - t0)
+    Tc = np.clip(T, t0 + h, t1 - h)
+    fd = (path.sample(Tc + h)["position"] - path.sample(Tc - h)["position"]) / (2 * h)
+    v = path.velocity(path.sample(Tc)["u"])
+    # central differences err by O(h) where the second derivative jumps (at keys) and near the
+    # flat ends (u ~ sqrt(T - t0)): 1e-4 of the speed; a wrong formula errs by O(1)
+    assert np.allclose(v, fd, rtol=1e-4, atol=1e-4 * np.abs(fd).max())
+    ends = path.velocity(np.array([0.0, path.keys.times.size - 1.0]))
+    near = path.velocity(path.sample(np.array([t0 + h, t1 - h]))["u"])
+    assert np.all(np.isfinite(ends)) and np.allclose(ends, near, rtol=1e-3, atol=1e-3 * np.abs(near).max())
+    text = camera.frames_csv(path, 2.0, velocity=True)
+    header = text.splitlines()[0].split(",")
+    assert header[-3:] == list(camera.VELOCITY_HEADER) and header[:-3] == list(camera.HEADER)

@@ -233,7 +233,8 @@ def test_the_matrix_covers_every_row_of_the_contract_and_prints_its_size(capsys)
 
 def test_the_docs_table_is_the_contract():
     text = (ROOT / "docs" / "contract.md").read_text()
-    table = dict(re.findall(r"^\| (.+?) \| (.+?) \|$", text, flags=re.M)[2:])
+    first = text.split("| input | gives |", 1)[1].split("\n\n", 1)[0]        # the contract's own table
+    table = dict(re.findall(r"^\| (.+?) \| (.+?) \|$", first, flags=re.M)[1:])
     assert table == CONTRACT
 
 

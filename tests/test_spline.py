@@ -116,7 +116,8 @@ def test_nan_query_gives_nan():
     (dict(values=[1.0, 2.0, 3.0], knots=[0.0, 1.0]), "length"),
     (dict(values=[1.0, 2.0], tangents="cubic"), "tangents"),
     (dict(values=[[1.0, 2.0]]), "at least two keys"),
-    (dict(values=[[[1.0]], [[2.0]]]), r"shape \(n,\) or \(n, d\)"),
+    (dict(values=1.0), r"at least one axis"),                  # (values of any dimension: axis=)
+    (dict(values=[0.0, 1.0], axis=1), r"axis 1 is out of range"),
 ])
 def test_bad_keys_are_refused(kwargs, message):
     with pytest.raises(ValueError, match=message):
@@ -253,7 +254,7 @@ def test_from_scipy_is_the_same_curve_and_inverts_monotone_ones():
             scale = np.max(np.abs(obj.c) * powers)
             assert np.max(np.abs(s(q) - obj(q))) <= 16 * np.spacing(scale)
             if s.is_monotone():
-                y = np.linspace(*sorted((v[0], v[-1])), 40)
+                y = np.linspace(*sorted((s.values[0], s.values[-1])), 40)    # its range (extrapolate may be False)
                 uu = s.inverse(y)
                 # y back to within the rounding of u (an ulp of u moves y by P'(u) of them)
                 slack = 16 * np.spacing(scale) + 4 * np.abs(obj.derivative()(uu)) * np.spacing(uu)
@@ -291,5 +292,9 @@ def test_vector_keys_are_d_curves_at_once():
     assert np.max(np.abs(Spline(v, knots=u)(inside) - ref(inside))) <= 32 * np.spacing(np.max(np.abs(v)))
     with pytest.raises(ValueError, match="scalar keys"):
         Spline(v).inverse(0.5)
-    with pytest.raises(ValueError, match=r"shape \(n,\) or \(n, d\)"):
-        Spline(np.ones((3, 2, 2)))
+    # Any number of dimensions, the keys along ``axis`` (SciPy's shapes: test_scipy_pchip.py), the
+    # other axes independent curves with the bits of separate curves.
+    cube = rng.normal(size=(4, 9, 2))
+    s = Spline(cube, knots=u, axis=1)
+    assert s(q).shape == (4, q.size, 2)
+    assert np.array_equal(s(q)[2, :, 1], Spline(cube[2, :, 1], knots=u)(q), equal_nan=True)

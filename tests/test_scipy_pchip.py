@@ -1,0 +1,366 @@
+"""SciPy's own PCHIP tests, ported to Spline, and the derivatives, integrals and
+extrapolation that SciPy users rely on.
+
+Ported from SciPy 1.17.1, with SciPy's assertions and tolerances:
+scipy/interpolate/tests/test_polyint.py -- class TestPCHIP, the PCHIP rows
+of test_shapes (check_shape) and test_deriv_shapes, and
+TestZeroSizeArrays.test_zero_size_2 -- and
+scipy/interpolate/tests/test_interpolate.py, TestPPoly.test_extrapolate_attr.
+``pchip(x, y, axis)`` is ``Spline(y, knots=x, extrapolate=True, axis=axis)``
+and ``pchip_interpolate(x, y, xq, der)`` is ``Spline(y, knots=x)(xq, nu=der)``;
+where SciPy calls ``roots()``, the monotone Spline's ``inverse`` is used.
+"""
+from __future__ import annotations
+
+import io
+import warnings
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose, assert_array_almost_equal
+
+from pchip import Spline
+
+
+def pchip(x, y, axis=0):
+    return Spline(y, knots=x, extrapolate=True, axis=axis)
+
+
+def pchip_interpolate(xi, yi, x, der=0):
+    curve = pchip(xi, yi)
+    if isinstance(der, list):
+        return [curve(x, nu=d) for d in der]
+    return curve(x, nu=der)
+
+
+class TestPCHIP:
+    def _make_random(self, npts=20):
+        rng = np.random.RandomState(1234)
+        xi = np.sort(rng.random(npts))
+        yi = rng.random(npts)
+        return pchip(xi, yi), xi, yi
+
+    def test_overshoot(self):
+        p, xi, yi = self._make_random()
+        for i in range(len(xi) - 1):
+            x1, x2 = xi[i], xi[i + 1]
+            y1, y2 = yi[i], yi[i + 1]
+            if y1 > y2:
+                y1, y2 = y2, y1
+            xp = np.linspace(x1, x2, 10)
+            yp = p(xp)
+            assert ((y1 <= yp + 1e-15) & (yp <= y2 + 1e-15)).all()
+
+    def test_monotone(self):
+        p, xi, yi = self._make_random()
+        for i in range(len(xi) - 1):
+            x1, x2 = xi[i], xi[i + 1]
+            y1, y2 = yi[i], yi[i + 1]
+            xp = np.linspace(x1, x2, 10)
+            yp = p(xp)
+            assert ((y2 - y1) * (yp[1:] - yp[:1]) > 0).all()
+
+    def test_cast(self):
+        data = np.array([[0, 4, 12, 27, 47, 60, 79, 87, 99, 100],
+                         [-33, -33, -19, -2, 12, 26, 38, 45, 53, 55]])
+        xx = np.arange(100)
+        curve = pchip(data[0], data[1])(xx)
+        data1 = data * 1.0
+        curve1 = pchip(data1[0], data1[1])(xx)
+        assert_allclose(curve, curve1, atol=1e-14, rtol=1e-14)
+
+    def test_nag(self):
+        data_str = '''
+          7.99   0.00000E+0
+          8.09   0.27643E-4
+          8.19   0.43750E-1
+          8.70   0.16918E+0
+          9.20   0.46943E+0
+         10.00   0.94374E+0
+         12.00   0.99864E+0
+         15.00   0.99992E+0
+         20.00   0.99999E+0
+        '''
+        data = np.loadtxt(io.StringIO(data_str))
+        pch = pchip(data[:, 0], data[:, 1])
+        result_str = '''
+           7.9900       0.0000
+           9.1910       0.4640
+          10.3920       0.9645
+          11.5930       0.9965
+          12.7940       0.9992
+          13.9950       0.9998
+          15.1960       0.9999
+          16.3970       1.0000
+          17.5980       1.0000
+          18.7990       1.0000
+          20.0000       1.0000
+        '''
+        result = np.loadtxt(io.StringIO(result_str))
+        assert_allclose(result[:, 1], pch(result[:, 0]), rtol=0., atol=5e-5)
+
+    def test_endslopes(self):
+        x = np.array([0.0, 0.1, 0.25, 0.35])
+        y1 = np.array([279.35, 0.5e3, 1.0e3, 2.5e3])
+        y2 = np.array([279.35, 2.5e3, 1.50e3, 1.0e3])
+        for pp in (pchip(x, y1), pchip(x, y2)):
+            for t in (x[0], x[-1]):
+                assert pp(t, 1) != 0
+
+    def test_all_zeros(self):
+        x = np.arange(10)
+        y = np.zeros_like(x)
+        with warnings.catch_warnings():
+            warnings.filterwarnings('error')
+            pch = pchip(x, y)
+        xx = np.linspace(0, 9, 101)
+        assert all(pch(xx) == 0.)
+
+    def test_two_points(self):
+        x = np.linspace(0, 1, 11)
+        p = pchip([0, 1], [0, 2])
+        assert_allclose(p(x), 2 * x, atol=1e-15)
+
+    def test_pchip_interpolate(self):
+        assert_array_almost_equal(pchip_interpolate([1, 2, 3], [4, 5, 6], [0.5], der=1), np.asarray([1.]))
+        assert_array_almost_equal(pchip_interpolate([1, 2, 3], [4, 5, 6], [0.5], der=0), np.asarray([3.5]))
+        assert_array_almost_equal(np.asarray(pchip_interpolate([1, 2, 3], [4, 5, 6], [0.5], der=[0, 1])),
+                                  np.asarray([[3.5], [1]]))
+
+    def test_roots(self):
+        # SciPy: p.roots() == [0.5]; the root of a monotone Spline is its inverse at 0.
+        p = pchip([0, 1], [-1, 1])
+        assert_allclose(p.inverse(0.0), 0.5)
+
+
+# --- beyond the port: against SciPy's own evaluation, and exactly ----------------------------------------
+
+def _curves(seed=0, count=20):
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        n = int(rng.integers(2, 9))
+        u = np.cumsum(rng.uniform(0.05, 3.0, n)) - rng.uniform(0, 5)
+        v = rng.normal(size=n) * 10.0 ** rng.uniform(-3, 3)
+        yield u, v
+
+
+@pytest.mark.parametrize("nu", [0, 1, 2, 3, 4])
+def test_derivatives_and_extrapolation_are_scipys(nu):
+    from scipy.interpolate import PchipInterpolator
+    for u, v in _curves():
+        ref = PchipInterpolator(u, v)
+        q = np.linspace(u[0] - 2, u[-1] + 2, 301)
+        want = ref(q, nu)
+        # the size of the nu-th derivative's terms (a straight line's second derivative is rounding noise)
+        scale = np.max(np.abs(want)) + np.max(np.abs(v)) / np.min(np.diff(u)) ** nu * 3 ** nu
+        assert np.max(np.abs(pchip(u, v)(q, nu) - want)) <= 1e-13 * scale
+        held = Spline(v, knots=u)(q, nu)                        # the default: end values held, derivatives 0
+        outside = (q < u[0]) | (q > u[-1])
+        assert np.all(held[outside] == (np.where(q[outside] < u[0], v[0], v[-1]) if nu == 0 else 0.0))
+        assert np.all(np.isnan(Spline(v, knots=u, extrapolate=False)(q, nu)[outside]))
+
+
+def _exact_cubic(s, k):
+    """Segment k's cubic in u as exact Fraction coefficients from the curve's own doubles."""
+    tables = s.inverse_tables
+    x1, x2, m1, m2, h = (Fraction(float(a)) for a in (tables.keys[k], tables.keys[k + 1], tables.m_left[k],
+                                                          tables.m_right[k], tables.steps[k]))
+    d = x2 - x1
+    return (x1, m1, 3 * d - 2 * m1 - m2, m1 + m2 - 2 * d), h
+
+
+def test_derivatives_and_integrals_are_within_a_few_ulps_of_the_exact_cubics():
+    rng = np.random.default_rng(23)
+    for u, v in _curves(seed=23, count=12):
+        s = pchip(u, v)
+        for k in range(u.size - 1):
+            (c0, c1, c2, c3), h = _exact_cubic(s, k)
+            for t in [Fraction(1, 3), Fraction(float(rng.uniform(0, 1)))]:
+                q = float(Fraction(float(u[k])) + h * t)
+                tq = (Fraction(q) - Fraction(float(u[k]))) / h        # the double q's own parameter
+                exact = [c1 + tq * (2 * c2 + 3 * c3 * tq), 2 * c2 + 6 * c3 * tq, 6 * c3]
+                for nu, e in zip((1, 2, 3), exact):
+                    e = e / h ** nu
+                    size = abs(c1) / h ** nu + abs(c2) / h ** nu * 4 + abs(c3) / h ** nu * 9      # the terms' size
+                    assert abs(Fraction(s(q, nu)) - e) <= 16 * Fraction(2) ** -52 * size, (u, v, k, nu)
+        # the whole integral, and one over part of the knots
+        exact = sum(h * (c0 + c1 / 2 + c2 / 3 + c3 / 4) for (c0, c1, c2, c3), h
+                    in (_exact_cubic(s, k) for k in range(u.size - 1)))
+        size = sum(h * (abs(c0) + abs(c1) + abs(c2) + abs(c3)) for (c0, c1, c2, c3), h
+                   in (_exact_cubic(s, k) for k in range(u.size - 1)))
+        assert abs(Fraction(s.integrate(u[0], u[-1])) - exact) <= 8 * Fraction(2) ** -52 * size
+
+
+def test_integrals_are_scipys_extrapolated_too():
+    from scipy.interpolate import PchipInterpolator
+    rng = np.random.default_rng(5)
+    for u, v in _curves(seed=5):
+        ref, s = PchipInterpolator(u, v), pchip(u, v)
+        for _ in range(10):
+            a, b = rng.uniform(u[0] - 2, u[-1] + 2, 2)
+            want = ref.integrate(a, b)
+            size = np.max(np.abs(v)) * (abs(b - a) + 1) + abs(want)
+            assert abs(s.integrate(a, b) - want) <= 1e-13 * size
+        assert np.isnan(Spline(v, knots=u, extrapolate=False).integrate(u[0] - 1, u[-1]))
+        assert Spline(v, knots=u).integrate(u[0] - 1, u[0]) == v[0]           # held
+
+
+def test_lpchip_derivatives_follow_the_chain_rule_and_integrals_converge():
+    import mpmath
+    s = Spline([1e-3, 1.0, 1e4, 1e9], log=True)
+    u = np.linspace(0.05, 2.95, 11)
+    base = Spline(np.log([1e-3, 1.0, 1e4, 1e9]))
+    assert_allclose(s(u, 1), s(u) * base(u, 1), rtol=1e-14)
+    assert_allclose(s(u, 2), s(u) * (base(u, 2) + base(u, 1) ** 2), rtol=1e-13)
+    assert_allclose(s(u, 3), s(u) * (base(u, 3) + 3 * base(u, 1) * base(u, 2) + base(u, 1) ** 3), rtol=1e-13)
+    mpmath.mp.dps = 30
+    exact = mpmath.quad(lambda x: mpmath.exp(mpmath.mpf(float(base(float(x))))), [0, 1, 2, 3])
+    assert abs(s.integrate(0.0, 3.0) - float(exact)) <= 1e-13 * float(exact)
+
+
+def test_bad_orders_and_modes_are_refused_by_name():
+    s = Spline([0.0, 1.0, 3.0])
+    for bad in (-1, 1.5, True, "1"):
+        with pytest.raises(ValueError, match="nu"):
+            s(0.5, nu=bad)
+    for bad in ("periodic", None, 2):
+        with pytest.raises(ValueError, match="extrapolate"):
+            Spline([0.0, 1.0], extrapolate=bad)
+    with pytest.raises(ValueError, match="a must be a scalar"):
+        s.integrate([0.0, 1.0], 2.0)
+
+
+def test_matlab_pchip_documentation_example_agrees_with_scipy_extrapolated_points_included():
+    """MATLAB's pchip/interp1 documentation: x = -3:3, y = [-1 -1 -1 0 1 1 1],
+    xq = -3:.01:3, and interp1(x, y, xq, 'pchip') beyond the ends."""
+    from scipy.interpolate import PchipInterpolator
+    x = np.arange(-3.0, 4.0)
+    y = np.array([-1.0, -1, -1, 0, 1, 1, 1])
+    xq = np.concatenate([np.arange(-3.0, 3.005, 0.01), [-4.0, -3.5, 3.5, 4.0]])
+    assert_allclose(pchip(x, y)(xq), PchipInterpolator(x, y)(xq), rtol=0, atol=1e-15)
+    assert np.all(pchip(x, y)([-4.0, 4.0]) == [-1.0, 1.0])        # flat end cubics continue flat
+
+
+# --- test_polyint.py: check_shape, test_shapes and test_deriv_shapes (the PCHIP rows) ---------------------
+
+def check_shape(interpolator_cls, x_shape, y_shape, deriv_shape=None, axis=0):
+    rng = np.random.RandomState(1234)
+    x = [-1, 0, 1, 2, 3, 4]
+    s = list(range(1, len(y_shape) + 1))
+    s.insert(axis % (len(y_shape) + 1), 0)
+    y = rng.rand(*((6,) + y_shape)).transpose(s)
+    xi = np.zeros(x_shape)
+    yi = interpolator_cls(x, y, axis=axis)(xi)
+    target_shape = ((deriv_shape or ()) + y.shape[:axis] + x_shape + y.shape[axis:][1:])
+    assert np.shape(yi) == target_shape
+    if x_shape and y.size > 0:
+        interpolator_cls(list(x), list(y), axis=axis)(list(xi))
+    if xi.size > 0 and deriv_shape is None:
+        bs_shape = y.shape[:axis] + (1,) * len(x_shape) + y.shape[axis:][1:]
+        yv = y[((slice(None,),) * (axis % y.ndim)) + (1,)]
+        yv = yv.reshape(bs_shape)
+        yi, y = np.broadcast_arrays(yi, yv)
+        assert_allclose(yi, y)
+
+
+SHAPES = [(), (0,), (1,), (6, 2, 5)]
+
+
+def test_shapes():
+    for s1 in SHAPES:
+        for s2 in SHAPES:
+            for axis in range(-len(s2), len(s2)):
+                check_shape(pchip, s1, s2, None, axis)
+
+
+def test_deriv_shapes():
+    def pchip_deriv(x, y, axis=0):
+        return pchip(x, y, axis).derivative()
+
+    def pchip_deriv2(x, y, axis=0):
+        return pchip(x, y, axis).derivative(2)
+
+    def pchip_antideriv(x, y, axis=0):
+        return pchip(x, y, axis).antiderivative()
+
+    def pchip_antideriv2(x, y, axis=0):
+        return pchip(x, y, axis).antiderivative(2)
+
+    def pchip_deriv_inplace(x, y, axis=0):
+        class P(Spline):
+            def __call__(self, x):
+                return Spline.__call__(self, x, 1)
+        return P(y, knots=x, extrapolate=True, axis=axis)
+
+    for ip in [pchip_deriv, pchip_deriv2, pchip_deriv_inplace, pchip_antideriv, pchip_antideriv2]:
+        for s1 in SHAPES:
+            for s2 in SHAPES:
+                for axis in range(-len(s2), len(s2)):
+                    check_shape(ip, s1, s2, (), axis)
+
+
+@pytest.mark.parametrize('y', [np.zeros((10, 0, 5)), np.zeros((10, 5, 0))])
+@pytest.mark.parametrize('axis', [0, 1, 2])
+def test_zero_size_2(y, axis):
+    x = np.arange(10)
+    xval = np.arange(3)
+    obj = Spline(y, knots=x)
+    assert obj(xval).size == 0
+    assert obj(xval).shape == xval.shape + y.shape[1:]
+    yt = np.moveaxis(y, 0, axis)
+    obj = Spline(yt, knots=x, axis=axis)
+    sh = yt.shape[:axis] + (xval.size, ) + yt.shape[axis + 1:]
+    assert obj(xval).size == 0
+    assert obj(xval).shape == sh
+
+
+# --- test_interpolate.py: TestPPoly.test_extrapolate_attr, through from_scipy ----------------------------
+
+def test_extrapolate_attr():
+    from scipy.interpolate import PPoly
+    c = np.array([[-1, 0, 1]]).T             # [ 1 - x**2 ]
+    x = np.array([0, 1])
+    for extrapolate in [True, False, None]:
+        pp = Spline.from_scipy(PPoly(c, x, extrapolate=extrapolate))
+        pp_d = pp.derivative()
+        pp_i = pp.antiderivative()
+        if extrapolate is False:
+            assert np.isnan(pp([-0.1, 1.1])).all()
+            assert np.isnan(pp_i([-0.1, 1.1])).all()
+            assert np.isnan(pp_d([-0.1, 1.1])).all()
+            assert pp.inverse(0.0) == 1                 # SciPy: pp.roots() == [1]
+        else:
+            assert_allclose(pp([-0.1, 1.1]), [1 - 0.1 ** 2, 1 - 1.1 ** 2])
+            assert not np.isnan(pp_i([-0.1, 1.1])).any()
+            assert not np.isnan(pp_d([-0.1, 1.1])).any()
+            # SciPy: pp.roots() == [1, -1]; the monotone branch through the knots reaches 0 at 1,
+            # and the continued cubic's values beyond 1 (< 0) invert on it.
+            assert pp.inverse(0.0) == 1 and pp.inverse(1 - 1.1 ** 2) == pytest.approx(1.1, rel=1e-15)
+
+
+def test_the_extrapolated_inverse_is_the_continued_cubics_monotone_root():
+    from scipy.interpolate import PchipInterpolator
+    u, v = np.array([0.0, 1, 2.5, 3, 5]), np.array([0.0, 1, 1.5, 4, 5])
+    ref, s = PchipInterpolator(u, v), pchip(u, v)
+    ys = np.array([-2.0, -0.5, 2.0, 5.5])
+    got = s.inverse(ys)
+    # SciPy's roots with extrapolation: the one on the branch that continues the curve monotonely
+    assert np.isnan(got[0])                                   # the left cubic turns before -2
+    assert got[1] == pytest.approx(max(ref.solve(-0.5, extrapolate=True)), rel=1e-15)
+    assert got[2] == pytest.approx(ref.solve(2.0, extrapolate=False)[0], rel=1e-15)
+    assert np.isnan(got[3])                                   # flat at the right end: it turns at once
+    assert np.all(np.isnan(Spline(v, knots=u, extrapolate=False).inverse(ys)[[0, 1, 3]]))
+    assert Spline(v, knots=u).inverse(-0.5) == 0.0            # held: the end knot
+
+
+def test_antiderivative_of_a_positive_curve_is_monotone_and_inverts():
+    rng = np.random.default_rng(3)
+    u = np.cumsum(rng.uniform(0.2, 2.0, 9))
+    speed = Spline(rng.uniform(0.5, 3.0, 9), knots=u)
+    distance = speed.antiderivative()
+    q = np.linspace(u[0], u[-1], 50)
+    assert np.allclose(distance.inverse(distance(q)), q, rtol=0, atol=4 * np.spacing(u[-1]))
+    assert distance(u[-1]) == pytest.approx(speed.integrate(u[0], u[-1]), rel=1e-14)
+    with pytest.raises(ValueError, match="monotone"):
+        Spline([0.0, 1.0, -1.0], knots=[0.0, 1.0, 2.0]).antiderivative(2).derivative(1).inverse(0.1)
