@@ -364,3 +364,43 @@ def test_antiderivative_of_a_positive_curve_is_monotone_and_inverts():
     assert distance(u[-1]) == pytest.approx(speed.integrate(u[0], u[-1]), rel=1e-14)
     with pytest.raises(ValueError, match="monotone"):
         Spline([0.0, 1.0, -1.0], knots=[0.0, 1.0, 2.0]).antiderivative(2).derivative(1).inverse(0.1)
+
+
+def test_matlab_interp1_extrapolation_example():
+    """MATLAB's interp1 documentation, "Extrapolation Using Two Different Methods":
+    x = 1:5, v = [12 16 31 10 6], xq = [0 0.5 1.5 5.5 6], interp1(x, v, xq, 'pchip')
+    prints 19.3684 13.6316 13.2105 7.4800 12.5600 (extrapolated points included)."""
+    from scipy.interpolate import PchipInterpolator
+    x, v = np.arange(1.0, 6.0), np.array([12.0, 16, 31, 10, 6])
+    xq = np.array([0, 0.5, 1.5, 5.5, 6])
+    ours = pchip(x, v)(xq)
+    assert_allclose(ours, [19.3684, 13.6316, 13.2105, 7.4800, 12.5600], rtol=0, atol=5e-5)
+    assert_allclose(ours, PchipInterpolator(x, v)(xq), rtol=1e-15)
+
+
+def test_from_scipy_gives_scipys_derivatives_integrals_and_extrapolated_values():
+    from scipy.interpolate import Akima1DInterpolator, CubicHermiteSpline, PchipInterpolator
+    rng = np.random.default_rng(11)
+    for u, v in _curves(seed=11, count=8):
+        if u.size < 3:
+            continue
+        for obj in (PchipInterpolator(u, v), Akima1DInterpolator(u, v, extrapolate=True),
+                    CubicHermiteSpline(u, v, rng.normal(size=u.size))):
+            s = Spline.from_scipy(obj)
+            q = np.linspace(u[0] - 1, u[-1] + 1, 101)
+            for nu in range(4):
+                want = obj(q, nu)
+                size = np.max(np.abs(want)) + np.max(np.abs(obj.c) / np.min(np.diff(u)) ** nu) * 6 ** nu
+                assert_allclose(s(q, nu), want, rtol=1e-12, atol=1e-13 * size)
+                assert_allclose(s.derivative(nu)(q), want, rtol=1e-12, atol=1e-13 * size)
+            a, b = u[0] - 0.5, u[-1] + 0.7
+            assert s.integrate(a, b) == pytest.approx(obj.integrate(a, b), rel=1e-12, abs=1e-12 * np.max(np.abs(v)))
+            assert_allclose(s.antiderivative()(q), obj.antiderivative()(q), rtol=1e-12,
+                            atol=1e-12 * np.max(np.abs(obj.antiderivative()(q))))
+
+
+def test_complex_values_are_refused_with_scipys_error_class_and_word():
+    with pytest.raises(ValueError, match="real"):
+        Spline([1.0, 2.0, 1j, 3.0], knots=[1.0, 2.0, 3.0, 4.0])
+    with pytest.raises(ValueError, match="real"):
+        Spline([1.0, 2.0, 3.0])(1j)
