@@ -135,10 +135,12 @@ ARRAY_ENTRY_POINTS = {
 
 
 def _cells():
+    """Every (entry point, argument, kind) where the kind can denote the argument's value."""
     for entry, (bases, _) in ENTRY_POINTS.items():
         for name in bases:
-            for kind in KINDS:
-                yield pytest.param(entry, name, kind, id=f"{entry}-{name}-{kind}")
+            for kind, (_, make, _) in KINDS.items():
+                if make(bases[name]) is not NA:
+                    yield pytest.param(entry, name, kind, id=f"{entry}-{name}-{kind}")
 
 
 def _check_refusal(outcome, name, call):
@@ -154,8 +156,6 @@ def test_contract_cell(entry, name, kind):
     row, make, outcome = KINDS[kind]
     assert row in CONTRACT
     value = make(bases[name])
-    if value is NA:
-        pytest.skip(f"{kind} cannot denote {bases[name]!r}")
     arguments = dict(bases, **{name: value})
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)
@@ -225,10 +225,11 @@ def test_arguments_that_do_not_broadcast_are_named(entry):
 def test_the_matrix_covers_every_row_of_the_contract_and_prints_its_size(capsys):
     rows = {row for row, _, _ in KINDS.values()} | {"arguments that do not broadcast"}
     assert rows == set(CONTRACT)
-    cells = sum(len(bases) for bases, _ in ENTRY_POINTS.values()) * len(KINDS)
+    cells = len(list(_cells()))
     with capsys.disabled():
         print(f"\ncontract matrix: {len(ENTRY_POINTS)} entry points x their arguments x {len(KINDS)} kinds = "
-              f"{cells} cells, and {len(ARRAY_ENTRY_POINTS)} key arrays x 15 kinds")
+              f"{cells} cells (where the kind can denote the value), {len(ARRAY_ENTRY_POINTS)} key arrays x 15 "
+              f"kinds, 4 JAX entry points x 15 kinds")
 
 
 def test_the_docs_table_is_the_contract():
