@@ -59,6 +59,33 @@ def median_of(calls, repeats):
     return {name: float(np.median(ts)) for name, ts in times.items()}
 
 
+#: Every compiled kernel's first call, in a fresh process (what a new user's first calls compile).
+_FIRST_USE = """
+import time, numpy as np
+start = time.perf_counter()
+import pchip
+pchip.inverse(0.0, 1.0, 2.0, 3.0, 1.5); pchip.inverse(0.0, 1.0, 2.0, 3.0, 1.5, method="fast")
+pchip.inverse_hermite(1.0, 2.0, 1.0, 1.0, 1.5); pchip.inverse_hermite(1.0, 2.0, 1.0, 1.0, 1.5, method="fast")
+a = np.linspace(1.0, 2.0, 5)
+pchip.inverse(0.0, 1.0, 2.0, 3.0, a); pchip.inverse(0.0, 1.0, 2.0, 3.0, a, method="fast")
+pchip.inverse_hermite(1.0, 2.0, 1.0, 1.0, a); pchip.inverse_hermite(1.0, 2.0, 1.0, 1.0, a, method="fast")
+s = pchip.Spline([0.0, 1.0, 3.0], knots=[0.0, 1.0, 3.0]); s.inverse(1.5); s.inverse(a); s.inverse(a, method="fast")
+b = pchip.CubicBezier(0.25, 0.1, 0.25, 1.0); b.parameter(0.5); b.parameter(a / 2)
+print(time.perf_counter() - start)
+"""
+
+
+def first_use_seconds():
+    """(compile into an empty cache, load from that cache): seconds, each in a fresh interpreter."""
+    import subprocess
+    import tempfile
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "PCHIP_CACHE_DIR": cache}
+        runs = [float(subprocess.run([sys.executable, "-c", _FIRST_USE], env=env, capture_output=True, text=True,
+                                     check=True).stdout) for _ in range(2)]
+    return runs
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run)")
@@ -193,6 +220,10 @@ def main(argv=None):
     lines += [f"{name:{width}}  {ns:12.1f}" for name, ns in rows.items()]
     lines += ["", f"{'first call of a new shape (JAX compile)':{width}}  seconds"]
     lines += [f"{name:{width}}  {s:12.2f}" for name, s in compile_s.items()]
+    compile_first, load_first = first_use_seconds()
+    lines += ["", f"{'first use of the compiled kernel (numba), a fresh process':{width}}  seconds",
+              f"{'import pchip and every public inverse once, empty cache (compile)':{width}}  {compile_first:12.2f}",
+              f"{'the same, the kernels loaded from the disk cache':{width}}  {load_first:12.2f}"]
 
     jax_fast = rows["JAX inverse fast"]
     scipy_one = rows["one call: SciPy CubicHermiteSpline([0, 1]).solve, one segment"]
