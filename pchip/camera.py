@@ -226,7 +226,10 @@ class CameraPath:
             ratio = dp / dt[..., None]
             limit = self.position(u, 2) / self.time(u, 2)[..., None]
         limit = np.where(np.isfinite(limit), limit, 0.0)
-        return np.where((dt != 0)[..., None], ratio, limit)
+        # time'(u) at a flat end comes back as rounding noise of its terms, not 0: read it as 0
+        steps = np.diff(self.keys.times)
+        flat = np.abs(dt) <= 64 * np.finfo(float).eps * float(np.max(np.abs(steps)))
+        return np.where(flat[..., None], limit, ratio)
 
     def frames(self, fps, max_frames=MAX_FRAMES):
         """(frame numbers, times, channels) for every frame at ``fps``."""

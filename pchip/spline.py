@@ -395,7 +395,10 @@ class Spline:
                 k1 -= 1
             for k in range(k0, k1 + 1):
                 parts.append(self._piece(k, max(a_in, float(self.knots[k])), min(b_in, float(self.knots[k + 1]))))
-        return math.fsum(parts)
+        try:
+            return math.fsum(parts)
+        except ValueError:                           # inf - inf (unbounded pieces of both signs): as SciPy
+            return math.nan
 
     def _piece(self, k, a, b):
         """The integral over [a, b] of segment k's cubic (continued beyond the segment where asked)."""
@@ -505,9 +508,9 @@ class Spline:
 
     def _continued_root(self, y):
         """The u beyond the knots where the continued end cubic reaches y before it turns; NaN if it does not."""
-        target = math.log(y) if self.log else y
         if self.log and not y > 0:
-            return math.nan
+            return math.nan                          # below every value of exp(PCHIP)
+        target = math.log(y) if self.log else y
         keys = self._keys
         increasing = keys[-1] >= keys[0]
         right = (target > keys[-1]) == increasing

@@ -206,3 +206,15 @@ def test_velocity_is_the_derivative_of_the_sampled_positions():
     text = camera.frames_csv(path, 2.0, velocity=True)
     header = text.splitlines()[0].split(",")
     assert header[-3:] == list(camera.VELOCITY_HEADER) and header[:-3] == list(camera.HEADER)
+
+
+def test_the_last_frames_velocity_takes_the_flat_end_limit():
+    """Symmetric keys: the last velocity equals the first, although time'(u) at the flat end comes
+    back as rounding noise rather than 0 (found by a user's attack)."""
+    from pchip import camera
+    keys = camera.parse_keyframes({"keyframes": [
+        {"time": t, "position": [x, 0.0, 0.0], "target": [x + 1.0, 0.0, 0.0]}
+        for t, x in ((0.0, 0.0), (1.0, 1.0), (1.0000001, 2.0), (2.0, 3.0))]})
+    path = camera.CameraPath(keys)
+    first, last = path.velocity(np.array([0.0, 3.0]))
+    assert first[0] == pytest.approx(last[0], rel=1e-6) and first[0] > 0      # (the steps are symmetric to 1e-7)

@@ -404,3 +404,11 @@ def test_complex_values_are_refused_with_scipys_error_class_and_word():
         Spline([1.0, 2.0, 1j, 3.0], knots=[1.0, 2.0, 3.0, 4.0])
     with pytest.raises(ValueError, match="real"):
         Spline([1.0, 2.0, 3.0])(1j)
+
+
+def test_from_a_scipy_users_attack():
+    """An LPCHIP inverse below every value is NaN, not a math domain error; an integral whose
+    pieces are +inf and -inf is NaN, as SciPy's."""
+    assert np.isnan(Spline([1.0, 2, 8], knots=[0, 1, 2.0], log=True, extrapolate=True).inverse(0.0))
+    assert np.isnan(Spline([0.0, 1, 1.5, 3], knots=[0, 1, 3, 4.0], extrapolate=True).integrate(-1e300, 1e300))
+    assert np.isnan(Spline([-1.0, 0, 1], knots=[0, 1, 2.0]).integrate(-np.inf, np.inf))
