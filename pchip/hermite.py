@@ -25,7 +25,7 @@ import numpy as np
 
 from ._calling import float_or_array
 
-__all__ = ["PAPER_EPS", "basis", "basis_derivative", "hermite", "hermite_derivative",
+__all__ = ["PAPER_EPS", "basis", "basis_derivative", "hermite", "hermite_derivative", "power_coefficients",
            "regular_tangent", "harmonic_tangent", "monotone_tangent", "TANGENT_RULES"]
 
 #: The absolute threshold used throughout the paper's listings (Figs. 8-11).
@@ -54,6 +54,13 @@ def hermite(x1, x2, m1, m2, t):
     """Eq. (9): y = h1 x1 + h2 x2 + h3 m1 + h4 m2 on the unit segment."""
     h1, h2, h3, h4 = basis(t)
     return h1 * x1 + h2 * x2 + h3 * m1 + h4 * m2
+
+
+def power_coefficients(x1, x2, m1, m2):
+    """Eq. (9) in the power basis: (c2, c3) of x1 + m1 t + c2 t^2 + c3 t^3, written with d = x2 - x1
+    (the scale-free order; :func:`pchip.paper.cubic_coefficients` keeps Fig. 11's)."""
+    d = x2 - x1
+    return 3.0 * d - 2.0 * m1 - m2, m1 + m2 - 2.0 * d
 
 
 def hermite_derivative(x1, x2, m1, m2, t):

@@ -17,9 +17,17 @@ import math
 
 import numpy as np
 
-from .validation import real_array
+from .hermite import power_coefficients
+from .validation import check_order, real_array
 
-__all__ = ["PiecewisePolynomial", "from_hermite"]
+__all__ = ["PiecewisePolynomial", "from_hermite", "scipy_shape"]
+
+
+def scipy_shape(out, x_ndim, trailing, axis):
+    """Evaluations of shape x + (d,) in SciPy's shape, values.shape[:axis] + x + values.shape[axis + 1:],
+    where ``trailing`` is the values' shape without the interpolation axis."""
+    out = out.reshape(out.shape[:x_ndim] + trailing)
+    return np.moveaxis(out, list(range(x_ndim)), list(range(axis, axis + x_ndim)))
 
 
 def _derive(c):
@@ -74,9 +82,8 @@ class PiecewisePolynomial:
 
     def __call__(self, u, nu=0):
         u = real_array("u", u)
-        if isinstance(nu, (bool, np.bool_)) or not isinstance(nu, (int, np.integer)) or nu < 0:
-            raise ValueError(f"nu must be a non-negative integer (the order of the derivative), got {nu!r}")
-        curve = self.derivative(int(nu)) if nu else self
+        nu = check_order(nu)
+        curve = self.derivative(nu) if nu else self
         return curve._evaluate(u)
 
     def _evaluate(self, u):
@@ -99,8 +106,7 @@ class PiecewisePolynomial:
     def _shaped(self, out, x_ndim):
         if self._trailing is None:
             return out[..., 0]
-        out = out.reshape(out.shape[:x_ndim] + self._trailing)
-        return np.moveaxis(out, list(range(x_ndim)), list(range(self.axis, self.axis + x_ndim)))
+        return scipy_shape(out, x_ndim, self._trailing, self.axis)
 
     def _like(self, c, outer):
         return PiecewisePolynomial(c, self.x, outer, self._trailing, self.axis)
@@ -182,10 +188,9 @@ def from_hermite(knots, keys, m_left, m_right, extrapolate, trailing=None, axis=
     with ``extrapolate`` True (end pieces continued), False (NaN) or "hold" (end values held)."""
     keys, m_left, m_right = (np.asarray(a, dtype=float).reshape(np.shape(a)[0], -1) for a in (keys, m_left, m_right))
     h = np.diff(knots)[:, None]
-    x1, x2 = keys[:-1], keys[1:]
-    d = x2 - x1
-    c = np.stack([(m_left + m_right - 2.0 * d) / h ** 3, (3.0 * d - 2.0 * m_left - m_right) / h ** 2,
-                  m_left / h, x1])
+    x1 = keys[:-1]
+    c2, c3 = power_coefficients(x1, keys[1:], m_left, m_right)
+    c = np.stack([c3 / h ** 3, c2 / h ** 2, m_left / h, x1])
     if extrapolate is False:
         outer = None
     elif extrapolate == "hold":

@@ -52,11 +52,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .backend import NUMPY
-from .hermite import PAPER_EPS, TANGENT_RULES, hermite
+from .hermite import PAPER_EPS, TANGENT_RULES, hermite, power_coefficients
 from ._core import compiled, tangents
+from .polynomial_curve import from_hermite, scipy_shape
 from .piecewise import InverseTables, curve_inverse, curve_parameter, locate
 from .solver import DEFAULT_METHOD, check_method, solve_hermite
-from .validation import real_array
+from .validation import check_order, real_array
 
 __all__ = ["Spline"]
 
@@ -300,7 +301,7 @@ class Spline:
         LPCHIP the derivatives are those of exp(PCHIP(log v)), by the chain rule.
         """
         u = real_array("u", u)
-        nu = _check_nu(nu)
+        nu = check_order(nu)
         mode = self._mode(extrapolate)
         inside = (u >= self.knots[0]) & (u <= self.knots[-1])
         uc = np.clip(u, self.knots[0], self.knots[-1]) if mode == "hold" else u
@@ -331,13 +332,12 @@ class Spline:
         """Evaluations of shape x + (d,) in SciPy's shape: values.shape[:axis] + x + values.shape[axis + 1:]."""
         if self._trailing is None:
             return out
-        out = out.reshape(out.shape[:x_ndim] + self._trailing)
-        return np.moveaxis(out, list(range(x_ndim)), list(range(self.axis, self.axis + x_ndim)))
+        return scipy_shape(out, x_ndim, self._trailing, self.axis)
 
     def derivative(self, nu=1):
         """The ``nu``-th derivative in u as a :class:`~pchip.polynomial_curve.PiecewisePolynomial`
         (extrapolated as this curve is); for LPCHIP, a curve that evaluates this one's derivatives."""
-        nu = _check_nu(nu)
+        nu = check_order(nu)
         if self.log:
             return _LogDerivative(self, nu)
         return self._polynomial().derivative(nu)
@@ -345,13 +345,12 @@ class Spline:
     def antiderivative(self, nu=1):
         """The ``nu``-th antiderivative (0 at the first knot), a piecewise polynomial; that of a
         positive curve is monotone and has an inverse."""
-        nu = _check_nu(nu)
+        nu = check_order(nu)
         if self.log:
             raise ValueError("an LPCHIP curve has no antiderivative in closed form: use integrate(a, b)")
         return self._polynomial().antiderivative(nu)
 
     def _polynomial(self):
-        from .polynomial_curve import from_hermite
         return from_hermite(self.knots, self._keys, self._m_left, self._m_right, self.extrapolate,
                             self._trailing, self.axis)
 
@@ -409,8 +408,7 @@ class Spline:
             return h * _exp_cubic_integral(x1, x2, m1, m2, ta, tb)
         if ta == 0.0 and tb == 1.0:
             return h * ((x1 + x2) / 2.0 + (m1 - m2) / 12.0)
-        d = x2 - x1
-        c2, c3 = 3.0 * d - 2.0 * m1 - m2, m1 + m2 - 2.0 * d
+        c2, c3 = power_coefficients(x1, x2, m1, m2)
 
         def primitive(t):
             return t * (x1 + t * (m1 / 2.0 + t * (c2 / 3.0 + t * (c3 / 4.0))))
@@ -516,8 +514,7 @@ class Spline:
         right = (target > keys[-1]) == increasing
         k = self.knots.size - 2 if right else 0
         x1, x2, m1, m2 = (float(a[k]) for a in (keys, keys[1:], self._m_left, self._m_right))
-        d = x2 - x1
-        c2, c3 = 3.0 * d - 2.0 * m1 - m2, m1 + m2 - 2.0 * d
+        c2, c3 = power_coefficients(x1, x2, m1, m2)
 
         def p(t):
             return x1 + t * (m1 + t * (c2 + t * c3))
@@ -629,10 +626,10 @@ class _LogDerivative:
         return f"derivative {self._nu} of {self._curve!r}"
 
     def __call__(self, u, nu=0):
-        return self._curve(u, nu=self._nu + _check_nu(nu))
+        return self._curve(u, nu=self._nu + check_order(nu))
 
     def derivative(self, nu=1):
-        return _LogDerivative(self._curve, self._nu + _check_nu(nu))
+        return _LogDerivative(self._curve, self._nu + check_order(nu))
 
 
 def _keys_first(values, axis):
@@ -647,12 +644,6 @@ def _keys_first(values, axis):
         return moved, None, axis
     trailing = moved.shape[1:]
     return np.ascontiguousarray(moved.reshape(moved.shape[0], -1)), trailing, axis
-
-
-def _check_nu(nu):
-    if isinstance(nu, (bool, np.bool_)) or not isinstance(nu, (int, np.integer)) or nu < 0:
-        raise ValueError(f"nu must be a non-negative integer (the order of the derivative), got {nu!r}")
-    return int(nu)
 
 
 def _check_extrapolate(extrapolate):
@@ -672,8 +663,7 @@ def _scalar_bound(name, value):
 
 def _power_derivatives(x1, x2, m1, m2, t, h, nu):
     """The derivatives in u of the segment's cubic at t, orders 1..3 (and 0 beyond 3), u = u_k + h t."""
-    d = x2 - x1
-    c2, c3 = 3.0 * d - 2.0 * m1 - m2, m1 + m2 - 2.0 * d
+    c2, c3 = power_coefficients(x1, x2, m1, m2)
     first = (m1 + t * (2.0 * c2 + t * (3.0 * c3))) / h
     second = (2.0 * c2 + t * (6.0 * c3)) / h / h
     third = 6.0 * c3 / h / h / h * np.ones_like(t)
@@ -702,8 +692,8 @@ def _exp_cubic_integral(x1, x2, m1, m2, ta, tb):
     """The integral of exp(P(t)) over [ta, tb], P the Hermite cubic, by 20-point Gauss-Legendre
     on pieces over which P changes by at most about 1/2 (where 20 nodes reach double precision)."""
     reach = max(1.0, abs(ta), abs(tb))
-    d = x2 - x1
-    slope_bound = abs(m1) + 2.0 * abs(3.0 * d - 2.0 * m1 - m2) * reach + 3.0 * abs(m1 + m2 - 2.0 * d) * reach ** 2
+    c2, c3 = power_coefficients(x1, x2, m1, m2)
+    slope_bound = abs(m1) + 2.0 * abs(c2) * reach + 3.0 * abs(c3) * reach ** 2
     pieces = int(min(4096, max(1, math.ceil(2.0 * slope_bound * (tb - ta)))))
     edges = np.linspace(ta, tb, pieces + 1)
     width = np.diff(edges)[:, None]

@@ -34,7 +34,7 @@ import numbers
 
 import numpy as np
 
-__all__ = ["NotRealError", "CONTRACT", "real_float", "real_array", "real_arrays", "broadcast", "check_finite", "check_unit"]
+__all__ = ["NotRealError", "CONTRACT", "real_float", "real_array", "real_arrays", "broadcast", "check_order", "check_finite", "check_unit"]
 
 
 class NotRealError(TypeError, ValueError):
@@ -211,6 +211,13 @@ def broadcast(names, arrays, xp=np):
 def real_arrays(names, values):
     """Float64 arrays of one broadcast shape (read-only views), one per name."""
     return broadcast(names, [real_array(n, v) for n, v in zip(names, values)])
+
+
+def check_order(nu):
+    """``nu`` as an int, the order of a derivative; ValueError naming it unless a non-negative integer."""
+    if isinstance(nu, (bool, np.bool_)) or not isinstance(nu, (int, np.integer)) or nu < 0:
+        raise ValueError(f"nu must be a non-negative integer (the order of the derivative), got {nu!r}")
+    return int(nu)
 
 
 def check_finite(name, values):
