@@ -21,11 +21,14 @@ backends).
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ._calling import float_or_array
 
 __all__ = ["PAPER_EPS", "basis", "basis_derivative", "hermite", "hermite_derivative", "power_coefficients",
+           "power_coefficients_rounded",
            "regular_tangent", "harmonic_tangent", "monotone_tangent", "TANGENT_RULES"]
 
 #: The absolute threshold used throughout the paper's listings (Figs. 8-11).
@@ -61,6 +64,15 @@ def power_coefficients(x1, x2, m1, m2):
     (the scale-free order; :func:`pchip.paper.cubic_coefficients` keeps Fig. 11's)."""
     d = x2 - x1
     return 3.0 * d - 2.0 * m1 - m2, m1 + m2 - 2.0 * d
+
+
+def power_coefficients_rounded(x1, x2, m1, m2):
+    """(c2, c3) of :func:`power_coefficients` for scalars, each the double nearest the exact value
+    (``math.fsum`` of exact terms): far from the segment, where t^2 and t^3 magnify a coefficient's
+    rounding, a cubic that is exactly a line stays a line."""
+    c2 = math.fsum((x2, x2, x2, -x1, -x1, -x1, -m1, -m1, -m2))
+    c3 = math.fsum((m1, m2, -x2, -x2, x1, x1))
+    return c2, c3
 
 
 def hermite_derivative(x1, x2, m1, m2, t):

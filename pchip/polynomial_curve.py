@@ -1,15 +1,22 @@
-"""Piecewise polynomials in the power basis: what ``Spline.derivative`` and
-``Spline.antiderivative`` return.
+"""Piecewise polynomials: what ``Spline.derivative`` and ``Spline.antiderivative`` return.
 
-A :class:`PiecewisePolynomial` holds, as SciPy's ``PPoly`` does, coefficients
-``c`` of shape (degree + 1, pieces, d), highest degree first, of the local
-variable u - x_k on [x_k, x_(k+1)], and two outer pieces in u - x_0 and
-u - x_n for the curve outside the breakpoints: the end pieces continued
-(``extrapolate=True``), the derivatives or integrals of held end values
-(what a held ``Spline`` gives: 0 for a derivative, a straight line for an
-antiderivative), or none (NaN outside).  Derivatives and antiderivatives are
-again piecewise polynomials; a monotone scalar curve (the antiderivative of
-a positive one, say) has an :meth:`~PiecewisePolynomial.inverse`.
+A :class:`PiecewisePolynomial` is SciPy's ``PPoly`` written in each piece's
+own unit: the coefficients (degree + 1, pieces, d), highest degree first, are
+those of the local variable t = (u - x_k) / h_k on [x_k, x_(k+1)], so a
+derivative divides them by h_k and an antiderivative multiplies them by it.
+SciPy's coefficients in u - x_k (:attr:`PiecewisePolynomial.c`) divide the
+t-coefficients by h_k^j, which under- or overflows for steps beyond about
+1e+-103 although the curve and its derivatives are ordinary numbers; the
+t-form keeps them.
+
+Outside the breakpoints the curve follows ``extrapolate``: True continues the
+end pieces, "hold" gives the derivatives or integrals of the held end values
+of the :class:`~pchip.Spline` it came from (0 for a derivative, a straight
+line for an antiderivative), False gives NaN and "periodic" repeats the
+breakpoints' interval, as SciPy's.  Both outer forms are kept, so every call
+may choose.  Evaluation at u = +-inf gives the polynomial's limit there (SciPy
+gives NaN where 0 * inf appears).  A monotone scalar curve (the
+antiderivative of a positive one, say) has an :meth:`~PiecewisePolynomial.inverse`.
 """
 from __future__ import annotations
 
@@ -20,7 +27,23 @@ import numpy as np
 from .hermite import power_coefficients
 from .validation import check_order, real_array
 
-__all__ = ["PiecewisePolynomial", "from_hermite", "scipy_shape"]
+__all__ = ["PiecewisePolynomial", "from_hermite", "scipy_shape", "check_extrapolate", "horner",
+           "periodic_integral", "bisect_doubles", "MAX_ANTIDERIVATIVE_ORDER"]
+
+#: The largest ``nu`` an antiderivative takes: its degree grows by nu, and beyond
+#: this its coefficients (divided by (degree + 1)!) are below every double anyway.
+MAX_ANTIDERIVATIVE_ORDER = 170
+
+_MODES = (True, False, "hold", "periodic")
+
+
+def check_extrapolate(extrapolate):
+    """``extrapolate`` as True, False, "hold" or "periodic"; ValueError naming it otherwise."""
+    if isinstance(extrapolate, (bool, np.bool_)):
+        return bool(extrapolate)
+    if isinstance(extrapolate, str) and extrapolate in ("hold", "periodic"):
+        return extrapolate
+    raise ValueError(f"extrapolate must be True, False, 'hold' or 'periodic', got {extrapolate!r}")
 
 
 def scipy_shape(out, x_ndim, trailing, axis):
@@ -30,8 +53,30 @@ def scipy_shape(out, x_ndim, trailing, axis):
     return np.moveaxis(out, list(range(x_ndim)), list(range(axis, axis + x_ndim)))
 
 
+def horner(c, s):
+    """Sum c[i] s^(degree - i), c along axis 0 broadcast against s; at s = +-inf the
+    polynomial's limit (its leading non-zero term decides), never the NaN of 0 * inf."""
+    s = np.asarray(s, dtype=float)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = np.zeros(np.broadcast_shapes(c.shape[1:], s.shape)) + c[0]
+        for coefficient in c[1:]:
+            out = out * s + coefficient
+    infinite = np.isinf(s)
+    if np.any(infinite):
+        nonzero = c != 0
+        lead = np.argmax(nonzero, axis=0)
+        leading = np.take_along_axis(c, lead[None], axis=0)[0]
+        power = c.shape[0] - 1 - lead
+        sign = np.where(power % 2 == 1, np.sign(s), 1.0)
+        with np.errstate(invalid="ignore"):
+            limit = np.where(power == 0, leading, np.sign(leading) * sign * np.inf)
+        limit = np.where(nonzero.any(axis=0), limit, 0.0)
+        out = np.where(infinite, limit, out)
+    return out
+
+
 def _derive(c):
-    """Coefficients (highest first, along axis 0) of the derivative."""
+    """Coefficients (highest first, along axis 0) of the derivative in the same variable."""
     degree = c.shape[0] - 1
     if degree == 0:
         return np.zeros_like(c)
@@ -40,18 +85,10 @@ def _derive(c):
 
 
 def _integrate(c, constant):
-    """Coefficients of the antiderivative that equals ``constant`` at 0."""
+    """Coefficients of the antiderivative in the same variable that equals ``constant`` at 0."""
     degree = c.shape[0] - 1
     powers = np.arange(degree + 1, 0, -1).reshape((-1,) + (1,) * (c.ndim - 1))
     return np.concatenate([c / powers, constant[None]], axis=0)
-
-
-def _horner(c, s):
-    """Sum c[i] s^(degree - i) for local variables s broadcast against c[0]."""
-    out = np.zeros(np.broadcast_shapes(c.shape[1:], s.shape)) + c[0]
-    for coefficient in c[1:]:
-        out = out * s + coefficient
-    return out
 
 
 def _shift(c, by):
@@ -59,142 +96,236 @@ def _shift(c, by):
     out = []
     current = c
     for j in range(c.shape[0]):
-        out.append(_horner(current, np.asarray(by)) / math.factorial(j))
+        out.append(horner(current, np.asarray(by)) / math.factorial(j))
         current = _derive(current)
     return np.stack(out[::-1], axis=0)
 
 
-class PiecewisePolynomial:
-    """A piecewise polynomial curve (see the module docstring)."""
+def _ordered(u):
+    """int64 with the order of the doubles u (-0.0 and 0.0 alike)."""
+    bits = np.asarray(u, dtype=np.float64).view(np.int64)
+    return np.where(bits < 0, -(bits & np.int64(0x7FFFFFFFFFFFFFFF)), bits)
 
-    def __init__(self, c, x, outer, trailing=None, axis=0):
-        self.c = np.asarray(c, dtype=float)          # (degree + 1, pieces, d)
+
+def _from_ordered(i):
+    i = np.asarray(i, dtype=np.int64)
+    return np.where(i < 0, (-i) | np.int64(-0x8000000000000000), i).view(np.float64)
+
+
+def bisect_doubles(before, lo, hi):
+    """Adjacent doubles (lo, hi) with ``before(lo)`` true and ``before(hi)`` false, halving the
+    ordered bit patterns (at most 64 evaluations of ``before``, elementwise on arrays)."""
+    a, b = _ordered(lo), _ordered(hi)
+    for _ in range(66):
+        open_ = a < b - 1
+        if not np.any(open_):
+            break
+        mid = (a >> 1) + (b >> 1) + (a & b & 1)              # floor((a + b) / 2) without overflow
+        below = np.asarray(before(_from_ordered(mid)))
+        a, b = np.where(open_ & below, mid, a), np.where(open_ & ~below, mid, b)
+    return _from_ordered(a), _from_ordered(b)
+
+
+def periodic_integral(integral, a, b, start, end):
+    """SciPy's periodic integral over [a, b] from ``integral(a, b)`` on one period [start, end]."""
+    if b < a:
+        return -periodic_integral(integral, b, a, start, end)
+    period = end - start
+    whole, left = divmod(b - a, period)
+    total = whole * integral(start, end) if whole > 0 else 0.0
+    a = start + (a - start) % period
+    b = a + left
+    if b <= end:
+        return total + integral(a, b)
+    return total + integral(a, end) + integral(start, start + b - end)
+
+
+class PiecewisePolynomial:
+    """A piecewise polynomial curve (see the module docstring).
+
+    Built by :meth:`pchip.Spline.derivative`, :meth:`pchip.Spline.antiderivative`
+    and :func:`from_hermite`; called as SciPy's ``PPoly``: ``p(u, nu=0, extrapolate=None)``.
+    """
+
+    def __init__(self, c, x, outer, extrapolate=True, trailing=None, axis=0):
+        self._t = np.asarray(c, dtype=float)          # (degree + 1, pieces, d), in t = (u - x_k) / h_k
         self.x = np.asarray(x, dtype=float)
-        self._outer = outer                           # (left, right) coefficients, or None
+        self._h = np.diff(self.x)
+        self._outer = outer                           # {True: (left, right), "hold": (left, right)}
+        self.extrapolate = check_extrapolate(extrapolate)
         self._trailing, self.axis = trailing, axis
+        self._monotone = None
 
     @property
-    def extrapolate(self):
-        return self._outer is not None
+    def c(self):
+        """SciPy's coefficients, of (u - x_k)^j (may under- or overflow where the t-form does not)."""
+        degree = self._t.shape[0] - 1
+        powers = np.arange(degree, -1, -1)[:, None, None]
+        with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+            out = self._t / self._h[None, :, None] ** powers
+        return out[..., 0] if self._trailing is None else out.reshape(out.shape[:2] + self._trailing)
+
+    @property
+    def degree(self):
+        return self._t.shape[0] - 1
 
     def __repr__(self):
-        return f"PiecewisePolynomial(degree {self.c.shape[0] - 1}, {self.c.shape[1]} pieces)"
+        return f"PiecewisePolynomial(degree {self.degree}, {self._t.shape[1]} pieces)"
 
-    def __call__(self, u, nu=0):
+    def _mode(self, extrapolate):
+        return self.extrapolate if extrapolate is None else check_extrapolate(extrapolate)
+
+    def __call__(self, u, nu=0, extrapolate=None):
+        """The curve (``nu=0``) or its ``nu``-th derivative at ``u``; ``extrapolate`` overrides the curve's."""
         u = real_array("u", u)
         nu = check_order(nu)
+        mode = self._mode(extrapolate)
         curve = self.derivative(nu) if nu else self
-        return curve._evaluate(u)
+        return curve._evaluate(u, mode)
 
-    def _evaluate(self, u):
-        x, c = self.x, self.c
+    def _evaluate(self, u, mode):
+        out = self._shaped(self._t_values(u, mode), u.ndim)
+        return out if out.ndim else float(out)
+
+    def _t_values(self, u, mode):
+        """The values at u, of shape u.shape + (d,)."""
+        x, c = self.x, self._t
+        if mode == "periodic":
+            u = x[0] + np.mod(u - x[0], x[-1] - x[0])
         k = np.clip(np.searchsorted(x, u, side="right") - 1, 0, x.size - 2)
         with np.errstate(over="ignore", invalid="ignore"):
-            s = (u - x[k])[..., None]
-            out = _horner(c[:, k], s)
+            out = horner(c[:, k], ((u - x[k]) / self._h[k])[..., None])
             below, above = (u < x[0])[..., None], (u > x[-1])[..., None]
-            if self._outer is None:
+            if mode is False:
                 out = np.where(below | above, np.nan, out)
-            else:
-                left, right = (o.reshape(o.shape[:1] + (1,) * u.ndim + o.shape[1:]) for o in self._outer)
-                out = np.where(below, _horner(left, (u - x[0])[..., None]), out)
-                out = np.where(above, _horner(right, (u - x[-1])[..., None]), out)
-        out = np.where(np.isnan(u)[..., None], np.nan, out)
-        out = self._shaped(out, u.ndim)
-        return out if out.ndim else float(out)
+            elif mode in (True, "hold"):
+                left, right = (o.reshape(o.shape[:1] + (1,) * u.ndim + o.shape[1:]) for o in self._outer[mode])
+                out = np.where(below, horner(left, ((u - x[0]) / self._h[0])[..., None]), out)
+                out = np.where(above, horner(right, ((u - x[-1]) / self._h[-1])[..., None]), out)
+        return np.where(np.isnan(u)[..., None], np.nan, out)
 
     def _shaped(self, out, x_ndim):
         if self._trailing is None:
             return out[..., 0]
         return scipy_shape(out, x_ndim, self._trailing, self.axis)
 
-    def _like(self, c, outer):
-        return PiecewisePolynomial(c, self.x, outer, self._trailing, self.axis)
+    def _like(self, c, outer, extrapolate=None):
+        return PiecewisePolynomial(c, self.x, outer, self.extrapolate if extrapolate is None else extrapolate,
+                                   self._trailing, self.axis)
 
     def derivative(self, nu=1):
         """The ``nu``-th derivative, a piecewise polynomial of degree ``nu`` lower (at least 0)."""
-        c, outer = self.c, self._outer
-        for _ in range(nu):
-            c = _derive(c)
-            outer = None if outer is None else tuple(_derive(o) for o in outer)
+        nu = check_order(nu)
+        c, outer = self._t, dict(self._outer)
+        h0, h1 = self._h[0], self._h[-1]
+        for _ in range(min(nu, c.shape[0])):          # beyond the degree every derivative is 0
+            c = _derive(c) / self._h[None, :, None]
+            outer = {mode: (_derive(left) / h0, _derive(right) / h1) for mode, (left, right) in outer.items()}
         return self._like(c, outer)
 
     def antiderivative(self, nu=1):
-        """The ``nu``-th antiderivative, 0 at the first breakpoint, continuous everywhere."""
-        c, outer = self.c, self._outer
-        h = np.diff(self.x)[:, None]
-        for _ in range(nu):
-            pieces = _integrate(c, np.zeros(c.shape[1:]))
-            ends = _horner(pieces, h)                           # each piece's integral over itself
-            start = np.concatenate([np.zeros((1,) + ends.shape[1:]), np.cumsum(ends, axis=0)[:-1]])
-            c = _integrate(c, start)
-            if outer is not None:
-                left = _integrate(outer[0], np.zeros(outer[0].shape[1:]))
-                total = start[-1] + ends[-1]
-                right = _integrate(outer[1], total)
-                outer = (left, right)
-        return self._like(c, outer)
+        """The ``nu``-th antiderivative, 0 at the first breakpoint, continuous everywhere.
 
-    def integrate(self, a, b):
-        """The integral over [a, b] (NaN outside the breakpoints without extrapolation)."""
-        primitive = self.antiderivative()
-        return primitive(float(b)) - primitive(float(a))
+        As SciPy's, a periodic curve's antiderivative does not extrapolate (it is not periodic).
+        """
+        nu = check_order(nu)
+        if nu > MAX_ANTIDERIVATIVE_ORDER:
+            raise ValueError(f"nu must be at most {MAX_ANTIDERIVATIVE_ORDER} for an antiderivative "
+                             f"(its degree grows by nu), got {nu}")
+        c, outer = self._t, dict(self._outer)
+        h = self._h[None, :, None]
+        h0, h1 = self._h[0], self._h[-1]
+        for _ in range(nu):
+            c = _integrate(c, np.zeros(c.shape[1:])) * h
+            ends = np.sum(c, axis=0)                            # each piece's integral over itself (t = 1)
+            start = np.concatenate([np.zeros((1,) + ends.shape[1:]), np.cumsum(ends, axis=0)[:-1]])
+            c[-1] = start
+            total = start[-1] + ends[-1]
+            new = {}
+            for mode, (left, right) in outer.items():
+                right = _integrate(right, np.zeros(right.shape[1:])) * h1
+                right[-1] = total
+                new[mode] = (_integrate(left, np.zeros(left.shape[1:])) * h0, right)
+            outer = new
+        return self._like(c, outer, False if self.extrapolate == "periodic" else None)
+
+    def integrate(self, a, b, extrapolate=None):
+        """The integral over [a, b] (b < a gives the negative), as SciPy's ``PPoly.integrate``."""
+        a, b = (scalar_bound(name, v) for name, v in (("a", a), ("b", b)))
+        mode = self._mode(extrapolate)
+        if mode == "periodic":
+            return periodic_integral(lambda p, q: self._integral(p, q, False), a, b, self.x[0], self.x[-1])
+        return self._integral(a, b, mode)
+
+    def _integral(self, a, b, mode):
+        if math.isnan(a) or math.isnan(b) or a == b:
+            out = np.full((1,) + self._t.shape[2:], np.nan if a != b else 0.0)
+        else:
+            primitive = self.antiderivative()
+            ends = [primitive._t_values(np.array([v]), mode) for v in (a, b)]
+            with np.errstate(invalid="ignore"):
+                out = ends[1] - ends[0]
+        out = self._shaped(out, 1)
+        return float(out[0]) if out.ndim == 1 else np.take(out, 0, axis=self.axis)
 
     def inverse(self, y):
-        """The u with curve(u) = y on a monotone scalar curve (inside the breakpoints; y beyond
-        the curve's range gives the nearer end), by bisection to adjacent doubles."""
-        if self.c.shape[2] != 1 or self._trailing is not None:
+        """The u with curve(u) = y on a monotone scalar curve, inside the breakpoints: y beyond
+        the curve's range gives the nearer end, NaN gives NaN; otherwise the nearer of the two
+        adjacent doubles around the root, found by halving the doubles' bit patterns."""
+        if self._t.shape[2] != 1 or self._trailing is not None:
             raise ValueError("inverse needs a scalar curve (one value per u)")
         y = real_array("y", y)
-        values = np.array([self._evaluate(np.array(v)) for v in self.x])
-        d = np.diff(values)
-        if not (np.all(d >= 0) or np.all(d <= 0)) or not self._monotone_pieces():
+        if self._monotone is None:
+            values = np.array([self._evaluate(np.array(v), "hold") for v in self.x])
+            d = np.diff(values)
+            self._monotone = bool((np.all(d >= 0) or np.all(d <= 0)) and self._monotone_pieces())
+            self._ends = values[0], values[-1]
+        if not self._monotone:
             raise ValueError("inverse needs a monotone curve: this one changes direction")
-        sign = 1.0 if values[-1] >= values[0] else -1.0
-        lo = np.full(y.shape, self.x[0])
-        hi = np.full(y.shape, self.x[-1])
+        first, last = self._ends
+        sign = 1.0 if last >= first else -1.0
         target = sign * y
-        for _ in range(2200):                       # bisection to adjacent doubles: at most ~2100 halvings
-            mid = lo + (hi - lo) / 2
-            done = (mid == lo) | (mid == hi)
-            if np.all(done):
-                break
-            below = sign * np.asarray(self._evaluate(mid)) < target
-            lo, hi = np.where(~done & below, mid, lo), np.where(~done & ~below, mid, hi)
-        f_lo = np.abs(sign * np.asarray(self._evaluate(lo)) - target)
-        f_hi = np.abs(sign * np.asarray(self._evaluate(hi)) - target)
-        out = np.where(np.isnan(y), np.nan, np.where(f_lo <= f_hi, lo, hi))
+        clamped_low, clamped_high = target <= sign * first, target >= sign * last
+        lo, hi = bisect_doubles(lambda u: sign * np.asarray(self._evaluate(u, "hold")) < target,
+                                np.full(y.shape, self.x[0]), np.full(y.shape, self.x[-1]))
+        with np.errstate(invalid="ignore"):
+            f_lo = np.abs(sign * np.asarray(self._evaluate(lo, "hold")) - target)
+            f_hi = np.abs(sign * np.asarray(self._evaluate(hi, "hold")) - target)
+        out = np.where(f_lo <= f_hi, lo, hi)
+        out = np.where(clamped_low, self.x[0], np.where(clamped_high, self.x[-1], out))
+        out = np.where(np.isnan(y), np.nan, out)
         return out if out.ndim else float(out)
 
     def _monotone_pieces(self):
-        """No piece's derivative changes sign strictly inside it."""
-        dc = _derive(self.c)[..., 0]
-        for k in range(self.c.shape[1]):
+        """No piece's derivative changes sign strictly inside it (in t, where every piece is [0, 1])."""
+        dc = _derive(self._t)[..., 0]
+        for k in range(self._t.shape[1]):
             coefficients = np.trim_zeros(dc[:, k], "f")
             if coefficients.size <= 1:
                 continue
-            h = self.x[k + 1] - self.x[k]
             for r in np.roots(coefficients):
-                if abs(r.imag) <= 1e-12 * (1 + abs(r.real)) and 1e-12 * h < r.real < h * (1 - 1e-12):
-                    left = _horner(dc[:, k:k + 1], np.array([r.real - 1e-9 * h]))
-                    right = _horner(dc[:, k:k + 1], np.array([r.real + 1e-9 * h]))
+                if abs(r.imag) <= 1e-12 * (1 + abs(r.real)) and 1e-12 < r.real < 1 - 1e-12:
+                    left = horner(dc[:, k:k + 1], np.array([r.real - 1e-9]))
+                    right = horner(dc[:, k:k + 1], np.array([r.real + 1e-9]))
                     if float(left[0]) * float(right[0]) < 0:
                         return False
         return True
 
 
+def scalar_bound(name, value):
+    """An integration bound as a float; ValueError naming it unless a real scalar."""
+    value = real_array(name, value)
+    if value.ndim:
+        raise ValueError(f"{name} must be a scalar (an integration bound), got shape {value.shape}")
+    return float(value)
+
+
 def from_hermite(knots, keys, m_left, m_right, extrapolate, trailing=None, axis=0):
     """The piecewise polynomial of Hermite segments (end values ``keys``, tangents in t = (u - u_k) / h_k),
-    with ``extrapolate`` True (end pieces continued), False (NaN) or "hold" (end values held)."""
+    extrapolated as ``extrapolate`` says (its other outer forms kept for a per-call choice)."""
     keys, m_left, m_right = (np.asarray(a, dtype=float).reshape(np.shape(a)[0], -1) for a in (keys, m_left, m_right))
-    h = np.diff(knots)[:, None]
     x1 = keys[:-1]
     c2, c3 = power_coefficients(x1, keys[1:], m_left, m_right)
-    c = np.stack([c3 / h ** 3, c2 / h ** 2, m_left / h, x1])
-    if extrapolate is False:
-        outer = None
-    elif extrapolate == "hold":
-        outer = (keys[:1], keys[-1:])
-    else:
-        outer = (c[:, 0], _shift(c[:, -1], h[-1]))
-    return PiecewisePolynomial(c, knots, outer, trailing, axis)
+    c = np.stack([c3, c2, m_left, x1])
+    outer = {True: (c[:, 0], _shift(c[:, -1], 1.0)), "hold": (keys[:1], keys[-1:])}
+    return PiecewisePolynomial(c, knots, outer, extrapolate, trailing, axis)

@@ -30,14 +30,19 @@
   bits as d scalar curves); evaluation returns a trailing axis of length d.
   Only scalar keys are inverted.
 
-Outside [u_first, u_last] the curve holds its end values.  ``inverse(y)``
+Outside [u_first, u_last] the curve holds its end values by default
+(``extrapolate="hold"``, the paper's and the camera's use); as SciPy's,
+``extrapolate=True`` continues the end cubics, False gives NaN and
+"periodic" repeats the knots' interval, at construction or per call.  ``inverse(y)``
 returns the u with s(u) = y (monotone keys and tangents only), by a segment
 search and the per-segment solver of :mod:`pchip.solver` (correctly rounded
 t on the segment with ``method="accurate"``, then u = u_k + h_k t).  One
 rule covers every y the curve does not take: **y is clamped to the curve's
-range** -- a y beyond the first key's value gives the first knot, beyond the
-last key's value the last knot; for LPCHIP every key is positive, so y <= 0
-lies below the range and is clamped like any such y.  On a plateau (equal
+range** (with the default "hold") -- a y beyond the first key's value gives
+the first knot, beyond the last key's value the last knot; for LPCHIP every
+key is positive, so y <= 0 lies below the range and is clamped like any such
+y.  With True the continued end cubic's root, with False or "periodic" NaN
+(see :meth:`Spline.inverse`).  On a plateau (equal
 keys) spanning y the plateau's first u is returned; NaN gives NaN.
 
 The curve copies its keys and knots, so changing the caller's arrays
@@ -52,9 +57,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .backend import NUMPY
-from .hermite import PAPER_EPS, TANGENT_RULES, hermite, power_coefficients
+from .hermite import PAPER_EPS, TANGENT_RULES, hermite, power_coefficients, power_coefficients_rounded
 from ._core import compiled, tangents
-from .polynomial_curve import from_hermite, scipy_shape
+from .polynomial_curve import (bisect_doubles, check_extrapolate, from_hermite, horner, periodic_integral,
+                               scalar_bound, scipy_shape)
 from .piecewise import InverseTables, curve_inverse, curve_parameter, locate
 from .solver import DEFAULT_METHOD, check_method, solve_hermite
 from .validation import check_order, real_array
@@ -83,11 +89,12 @@ class Spline:
         Without knots: apply the paper's absolute thresholds (a tangent is 0
         where |d| or |Delta| is below 1e-20, Fig. 11).  The default, False,
         is scale-free.
-    extrapolate : {"hold", True, False}
+    extrapolate : {"hold", True, False, "periodic"}
         Outside the knots: hold the end values (the default: the paper's and
         the camera's use, a time before the first key is the first key), or
-        as SciPy: continue the end cubics (True) or NaN (False).  Each call
-        of the curve and :meth:`integrate` may override it.
+        as SciPy: continue the end cubics (True), NaN (False), or repeat the
+        knots' interval ("periodic").  Each call of the curve, of
+        :meth:`integrate` and of :meth:`inverse` may override it.
 
     Raises
     ------
@@ -166,7 +173,7 @@ class Spline:
             raise ValueError("the tangents overflow the double range (keys too far apart for their "
                              "knots): scale the values down")
         self._finish(values, knots_arr, knots is None, tangents, ends, bool(log), keys, m_left, m_right,
-                     _check_extrapolate(extrapolate))
+                     check_extrapolate(extrapolate))
 
     def _finish(self, values, knots, uniform, tangents, ends, log, keys, m_left, m_right, extrapolate="hold"):
         """Store the curve and compute, once, what evaluation and the inverse need."""
@@ -176,7 +183,7 @@ class Spline:
         self.values, self.knots, self.uniform = values, knots, uniform
         self.tangents, self.ends, self.log = tangents, ends, log
         self._keys, self._m_left, self._m_right, self._h = keys, m_left, m_right, np.diff(knots)
-        self._device_tables = None
+        self._device_tables = self._piecewise = None
         for array in (self.values, self.knots, self._keys, self._m_left, self._m_right, self._h):
             array.flags.writeable = False
         d = np.diff(keys, axis=0)
@@ -211,8 +218,9 @@ class Spline:
         with one piece per knot interval and scalar values.  The keys are its
         values at the knots and each segment's end tangents its derivatives
         there, so the Hermite form evaluates the same cubics (to within a few
-        ulps of the data's scale).  Outside the knots the curve holds its end
-        values, whatever the SciPy object's ``extrapolate``.  The inverse needs
+        ulps of the data's scale).  Outside the knots the curve extrapolates
+        as the SciPy object does (its ``extrapolate``: True, False or
+        "periodic"; each call may choose another).  The inverse needs
         monotone keys and tangents with the sign of their segment and at most
         3 times its slope (``is_monotone``).
 
@@ -276,11 +284,9 @@ class Spline:
         noise = 64 * np.spacing(np.maximum(terms, np.finfo(float).tiny))
         m_right = np.where(np.abs(m_right) <= noise, 0.0, m_right)
         self = cls.__new__(cls)
-        extrapolate = getattr(curve, "extrapolate", True)
-        if isinstance(extrapolate, str):
-            raise ValueError(f"curve has extrapolate={extrapolate!r}: Spline extrapolates True, False or 'hold'")
+        extrapolate = check_extrapolate(getattr(curve, "extrapolate", True))
         self._finish(keys.copy(), x.copy(), False, "given", "given", False, keys.copy(), m_left, m_right,
-                     bool(extrapolate))
+                     extrapolate)
         return self
 
     def __repr__(self):
@@ -297,33 +303,49 @@ class Spline:
 
         ``extrapolate`` (default: the curve's own, see the constructor):
         ``"hold"`` holds the end values (derivatives 0) outside the knots,
-        True continues the end cubics (SciPy's), False gives NaN there.  For
-        LPCHIP the derivatives are those of exp(PCHIP(log v)), by the chain rule.
+        True continues the end cubics (SciPy's; at u = +-inf their limits),
+        False gives NaN there, ``"periodic"`` repeats [u_first, u_last].  For
+        LPCHIP the derivatives are those of exp(PCHIP(log v)), by the chain
+        rule, up to ``nu = 3``; for PCHIP every ``nu`` above 3 gives 0.
         """
         u = real_array("u", u)
         nu = check_order(nu)
         mode = self._mode(extrapolate)
-        inside = (u >= self.knots[0]) & (u <= self.knots[-1])
-        uc = np.clip(u, self.knots[0], self.knots[-1]) if mode == "hold" else u
-        k = self._segment(np.clip(u, self.knots[0], self.knots[-1]))
-        t = (uc - self.knots[k]) / self._h[k] if not self.uniform else uc - self.knots[k]
-        nan = np.isnan(u) | (~inside if mode is False else False)
-        held = (~inside & ~np.isnan(u)) if mode == "hold" else np.zeros(u.shape, bool)
+        lo, hi = self.knots[0], self.knots[-1]
+        if mode == "periodic":
+            u = lo + np.mod(u - lo, hi - lo)
+        inside = (u >= lo) & (u <= hi)
+        known = ~np.isnan(u)
+        continued = ~inside & known if mode is True else np.zeros(u.shape, bool)
+        k = self._segment(np.clip(u, lo, hi))
+        with np.errstate(over="ignore", invalid="ignore"):
+            t = ((u if mode is True else np.clip(u, lo, hi)) - self.knots[k]) / self._h[k]
+        nan = ~known | (~inside if mode is False else False)
+        held = ~inside & known if mode == "hold" else np.zeros(u.shape, bool)
         h = self._h[k]
         if self.values.ndim > 1:              # d curves: a trailing axis of length d
-            t, nan, held, h = t[..., None], nan[..., None], held[..., None], h[..., None]
+            t, nan, held, continued, h = t[..., None], nan[..., None], held[..., None], continued[..., None], h[..., None]
         # A curve that overshoots the double range (a non-monotone rule between huge keys)
         # evaluates to +-inf there, as IEEE arithmetic rounds an overflow: no warning.
-        with np.errstate(over="ignore", invalid="ignore"):
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
             x1, x2, m1, m2 = self._keys[k], self._keys[k + 1], self._m_left[k], self._m_right[k]
             if nu == 0 or self.log:
                 out = hermite(x1, x2, m1, m2, t)
+                if np.any(continued):         # beyond the knots the power form: its limits, not inf - inf
+                    c2, c3 = power_coefficients(x1, x2, m1, m2)
+                    out = np.where(continued, horner(np.stack(np.broadcast_arrays(c3, c2, m1, x1)), t), out)
             if self.log and nu == 0:
                 # exp(log(v)) may miss v by an ulp: at a key, return the key itself.
                 out = np.where(t == 0, self.values[k], np.where(t == 1, self.values[k + 1], np.exp(out)))
+            elif nu > 3 and not self.log:
+                out = np.zeros(np.broadcast_shapes(t.shape, x1.shape))
             elif nu > 0:
-                p = _power_derivatives(x1, x2, m1, m2, t, h, nu)
-                out = _exp_derivative(np.exp(out), p, nu) if self.log else p[nu - 1]
+                p = _power_derivatives(x1, x2, m1, m2, t, h)
+                if self.log:
+                    value = np.exp(out)
+                    out = np.where(value == 0.0, 0.0, _exp_derivative(value, p, nu))   # exp(P) -> 0 wins
+                else:
+                    out = p[nu - 1]
                 out = np.where(held, 0.0, out)
         out = self._shaped(np.where(nan, np.nan, out), u.ndim)
         return out if out.ndim else float(out)
@@ -351,68 +373,80 @@ class Spline:
         return self._polynomial().antiderivative(nu)
 
     def _polynomial(self):
-        return from_hermite(self.knots, self._keys, self._m_left, self._m_right, self.extrapolate,
-                            self._trailing, self.axis)
+        if self._piecewise is None:                 # built once: the curve does not change
+            self._piecewise = from_hermite(self.knots, self._keys, self._m_left, self._m_right, self.extrapolate,
+                                           self._trailing, self.axis)
+        return self._piecewise
 
     def _mode(self, extrapolate):
-        return self.extrapolate if extrapolate is None else _check_extrapolate(extrapolate)
+        return self.extrapolate if extrapolate is None else check_extrapolate(extrapolate)
 
     def integrate(self, a, b, extrapolate=None):
         """The integral of the curve over [a, b] (b < a gives the negative), as SciPy's.
 
         Outside the knots the ``extrapolate`` rule applies: held end values,
-        the continued end cubics (True), or NaN (False).  Each segment's
-        integral is taken in closed form -- over a whole segment
+        the continued end cubics (True; to +-inf their limits), NaN (False),
+        or whole periods plus the rest ("periodic").  Each segment's integral
+        is taken in closed form -- over a whole segment
         h ((x1 + x2) / 2 + (m1 - m2) / 12) -- and the pieces summed exactly
         rounded (``math.fsum``); for LPCHIP, Gauss-Legendre quadrature of
-        exp(PCHIP) on pieces short enough for double precision.
+        exp(PCHIP) on pieces over which the exponent changes by at most 1/2.
+        Values of shape (n, d) give d integrals at once.
         """
-        a, b = (_scalar_bound(name, v) for name, v in (("a", a), ("b", b)))
+        a, b = (scalar_bound(name, v) for name, v in (("a", a), ("b", b)))
         mode = self._mode(extrapolate)
-        if self.values.ndim > 1:
-            return self._shaped(np.array([_one_curve(self, j).integrate(a, b, mode)
-                                          for j in range(self.values.shape[1])]), 0)
-        if b < a:
-            return -self.integrate(b, a, mode)
-        if math.isnan(a) or math.isnan(b):
-            return math.nan
         lo, hi = float(self.knots[0]), float(self.knots[-1])
-        if mode is False and (a < lo or b > hi):
-            return math.nan
+        if mode == "periodic":
+            return periodic_integral(lambda p, q: self._integral(p, q, False), a, b, lo, hi)
+        return self._integral(a, b, mode)
+
+    def _integral(self, a, b, mode):
+        if b < a:
+            return -self._integral(b, a, mode)
+        width = self._keys.shape[1:]
+        lo, hi = float(self.knots[0]), float(self.knots[-1])
         parts = []
-        if a < lo:                                   # left of the knots
-            parts.append(float(self.values[0]) * (min(b, lo) - a) if mode == "hold"
-                         else self._piece(0, a, min(b, lo)))
-        if b > hi:
-            parts.append(float(self.values[-1]) * (b - max(a, hi)) if mode == "hold"
-                         else self._piece(self.knots.size - 2, max(a, hi), b))
-        a_in, b_in = max(a, lo), min(b, hi)
-        if a_in < b_in:
-            k0 = int(self._segment(np.array(a_in)))
-            k1 = int(self._segment(np.array(b_in)))
-            if b_in == self.knots[k1] and k1 > k0:
-                k1 -= 1
-            for k in range(k0, k1 + 1):
-                parts.append(self._piece(k, max(a_in, float(self.knots[k])), min(b_in, float(self.knots[k + 1]))))
-        try:
-            return math.fsum(parts)
-        except ValueError:                           # inf - inf (unbounded pieces of both signs): as SciPy
-            return math.nan
+        if math.isnan(a) or math.isnan(b) or (mode is False and (a < lo or b > hi)):
+            parts.append(np.full(width, np.nan))
+        elif a < b:
+            if a < lo:                               # left of the knots
+                parts.append(self._held(0, a, min(b, lo)) if mode == "hold" else self._piece(0, a, min(b, lo)))
+            if b > hi:
+                last = self.knots.size - 2
+                parts.append(self._held(-1, max(a, hi), b) if mode == "hold" else self._piece(last, max(a, hi), b))
+            a_in, b_in = max(a, lo), min(b, hi)
+            if a_in < b_in:
+                k0 = int(self._segment(np.array(a_in)))
+                k1 = int(self._segment(np.array(b_in)))
+                if b_in == self.knots[k1] and k1 > k0:
+                    k1 -= 1
+                for k in range(k0, k1 + 1):
+                    parts.append(self._piece(k, max(a_in, float(self.knots[k])), min(b_in, float(self.knots[k + 1]))))
+        parts = np.array(parts, dtype=float).reshape((len(parts),) + width)
+        out = np.array([_sum(column) for column in parts.reshape(len(parts), -1).T]).reshape(width)
+        out = self._shaped(out, 0)
+        return float(out) if out.ndim == 0 else out
+
+    def _held(self, end, a, b):
+        """The integral over [a, b] outside the knots of the held end value (0 for a zero key, even to inf)."""
+        value = self.values[end]
+        with np.errstate(invalid="ignore"):
+            return np.where(value == 0.0, 0.0, value * (b - a))
 
     def _piece(self, k, a, b):
         """The integral over [a, b] of segment k's cubic (continued beyond the segment where asked)."""
-        x1, x2, m1, m2 = (float(v[k]) for v in (self._keys, self._keys[1:], self._m_left, self._m_right))
+        x1, x2, m1, m2 = (v[k] for v in (self._keys, self._keys[1:], self._m_left, self._m_right))
         h = float(self._h[k])
-        ta, tb = (a - float(self.knots[k])) / h, (b - float(self.knots[k])) / h
+        ta, tb = ((v - float(self.knots[k])) / h for v in (a, b))
         if self.log:
-            return h * _exp_cubic_integral(x1, x2, m1, m2, ta, tb)
+            return h * np.array([_exp_cubic_integral(*args, ta, tb)
+                                 for args in zip(*(np.ravel(v) for v in (x1, x2, m1, m2)))]).reshape(np.shape(x1))
         if ta == 0.0 and tb == 1.0:
             return h * ((x1 + x2) / 2.0 + (m1 - m2) / 12.0)
         c2, c3 = power_coefficients(x1, x2, m1, m2)
-
-        def primitive(t):
-            return t * (x1 + t * (m1 / 2.0 + t * (c2 / 3.0 + t * (c3 / 4.0))))
-        return h * (primitive(tb) - primitive(ta))
+        primitive = np.stack(np.broadcast_arrays(c3 / 4.0, c2 / 3.0, m1 / 2.0, x1, np.zeros_like(x1)))
+        with np.errstate(over="ignore", invalid="ignore"):
+            return h * (horner(primitive, tb) - horner(primitive, ta))
 
     def is_monotone(self):
         """True when the keys never change direction and the tangents are monotone
@@ -451,19 +485,27 @@ class Spline:
         backend : {"numpy", "jax"}, keyword-only
             "jax" runs the segment search and the solver in JAX (float64;
             JAX's 64-bit mode must be on, see :mod:`pchip.jax`).
+        extrapolate : {None, "hold", True, False, "periodic"}, keyword-only
+            What a y beyond the curve's range gives (default: the curve's
+            own setting).  "hold": the end knot.  True: the u where the
+            continued end cubic reaches y on its monotone branch (from the
+            end knot to its first turn); NaN where it turns first, +-inf
+            where that u is beyond the doubles or y is the branch's infinite
+            limit.  False and "periodic": NaN.  ``backend="jax"`` takes
+            "hold", False and "periodic"; True raises ValueError, because
+            the continued root is a host-side bisection.
 
         Returns
         -------
         float, numpy.ndarray or jax.Array
-            u, of y's shape (a float for a scalar y with NumPy).  y beyond
-            the curve's range gives the end knot; on a plateau the first u;
-            NaN gives NaN.
+            u, of y's shape (a float for a scalar y with NumPy).  Inside the
+            range, on a plateau the first u; NaN gives NaN.
 
         Raises
         ------
         ValueError
-            The curve is not monotone or has vector keys; an unknown method
-            or backend.
+            The curve is not monotone or has vector keys; an unknown method,
+            backend or extrapolate; ``extrapolate=True`` with ``backend="jax"``.
         TypeError
             y is not real.
 
@@ -488,7 +530,8 @@ class Spline:
         if backend == "jax":
             import jax.numpy as jnp
             if mode is True:
-                raise ValueError("backend='jax' inverts with extrapolate='hold' or False; use NumPy for True")
+                raise ValueError("backend='jax' inverts with extrapolate='hold', False or 'periodic' "
+                                 "(the continued cubic's root is a host-side bisection): use backend='numpy'")
             yj = jnp.asarray(y, dtype=jnp.float64)
             return jnp.where(self._beyond(yj, jnp), jnp.nan, u)
         y = real_array("y", y)
@@ -496,7 +539,7 @@ class Spline:
         if not np.any(beyond):
             return u
         u = np.array(u, dtype=float)
-        u[beyond] = np.nan if mode is False else [self._continued_root(float(v)) for v in y[beyond]]
+        u[beyond] = [self._continued_root(float(v)) for v in y[beyond]] if mode is True else np.nan
         return u if u.ndim else float(u)
 
     def _beyond(self, y, xp):
@@ -505,46 +548,65 @@ class Spline:
         return (y < lo) | (y > hi)
 
     def _continued_root(self, y):
-        """The u beyond the knots where the continued end cubic reaches y before it turns; NaN if it does not."""
+        """The u beyond the knots where the continued end cubic reaches y, on its monotone branch from
+        the end knot to its first turn: NaN where it turns first (or goes the other way), +-inf where
+        that u is beyond the doubles or y is the branch's infinite limit."""
         if self.log and not y > 0:
             return math.nan                          # below every value of exp(PCHIP)
         target = math.log(y) if self.log else y
         keys = self._keys
-        increasing = keys[-1] >= keys[0]
-        right = (target > keys[-1]) == increasing
+        right = (target > keys[-1]) == (keys[-1] >= keys[0])
         k = self.knots.size - 2 if right else 0
         x1, x2, m1, m2 = (float(a[k]) for a in (keys, keys[1:], self._m_left, self._m_right))
-        c2, c3 = power_coefficients(x1, x2, m1, m2)
+        c2, c3 = power_coefficients_rounded(x1, x2, m1, m2)
+        cubic = np.array([c3, c2, m1, x1])
+        knot, h = float(self.knots[k]), float(self._h[k])
+        direction, start = (1.0, 1.0) if right else (-1.0, 0.0)
+        end_key = x2 if right else x1
+        toward = math.copysign(1.0, target - end_key)
 
-        def p(t):
-            return x1 + t * (m1 + t * (c2 + t * c3))
-        start = 1.0 if right else 0.0
-        # The monotone branch ends at the nearest critical point beyond the end (a root of p').
-        turns = [r.real for r in np.roots([3.0 * c3, 2.0 * c2, m1]) if abs(r.imag) < 1e-12] if (c3 or c2) else []
-        beyond = [r for r in turns if (r > start if right else r < start)]
-        limit = min(beyond, key=lambda r: abs(r - start)) if beyond else (math.inf if right else -math.inf)
-        sign = 1.0 if (p(start + (1e-9 if right else -1e-9)) - p(start)) * (1 if right else -1) >= 0 else -1.0
-        if math.isfinite(limit):
-            far = limit
-        else:
-            far = start
-            step = 1.0
-            while (p(far) - target) * (sign if right else -sign) < 0 and abs(far) < 1e300:
-                far = start + (step if right else -step)
-                step *= 2.0
-        if (p(far) - target) * (p(start) - target) > 0:
-            return math.nan                          # the cubic turns before it reaches y
-        lo, hi = sorted((start, far))
-        for _ in range(2200):
-            mid = lo + (hi - lo) / 2
-            if mid in (lo, hi):
+        def p(u):
+            with np.errstate(over="ignore", invalid="ignore"):
+                return horner(cubic, (np.asarray(u, dtype=float) - knot) / h)
+        # Which way the cubic leaves the end: the first non-zero derivative there decides.
+        derivatives = [cubic]
+        for _ in range(3):
+            derivatives.append(derivatives[-1][:-1] * np.arange(derivatives[-1].size - 1, 0, -1))
+        leaving = 0.0
+        for order, d in enumerate(derivatives[1:], start=1):
+            value = float(horner(d, np.array(start)))
+            if value != 0.0:
+                leaving = math.copysign(1.0, value) * direction ** order
                 break
-            if (p(mid) - target) * (p(lo) - target) > 0:
-                lo = mid
-            else:
-                hi = mid
-        t = lo if abs(p(lo) - target) <= abs(p(hi) - target) else hi
-        return float(self.knots[k] + self._h[k] * t)
+        if leaving != toward:
+            return math.nan                          # flat, or bending back into the range at once
+        slope = np.trim_zeros(derivatives[1], "f")
+        turns = []
+        for r in (np.roots(slope) if slope.size > 1 else []):
+            r = r.real if abs(r.imag) <= 1e-12 * (1.0 + abs(r.real)) else None
+            if r is None or not (r - start) * direction > 0:
+                continue
+            gap = 1e-7 * (1.0 + abs(r))
+            if float(horner(derivatives[1], np.array(r - gap))) * float(horner(derivatives[1], np.array(r + gap))) < 0:
+                turns.append(r)
+        biggest = direction * np.finfo(float).max
+        far = knot + h * min(turns, key=lambda r: abs(r - start)) if turns else biggest
+        far = biggest if not math.isfinite(far) else far
+        reached = (float(p(far)) - target) * toward >= 0
+        if not reached:
+            if turns and math.isfinite(knot + h * min(turns, key=lambda r: abs(r - start))):
+                return math.nan                      # the cubic turns before it reaches y
+            return direction * math.inf              # it reaches y beyond the largest double (or at its limit)
+        end = float(self.knots[-1] if right else self.knots[0])
+
+        def short(u):                                # u has not yet reached y, going outward
+            return (p(u) - target) * toward < 0
+        if right:
+            lo, hi = bisect_doubles(short, np.array(end), np.array(far))
+        else:
+            lo, hi = bisect_doubles(lambda u: ~short(u), np.array(far), np.array(end))
+        lo, hi = float(lo), float(hi)
+        return lo if abs(float(p(lo)) - target) <= abs(float(p(hi)) - target) else hi
 
     def _inverse_held(self, y, method, backend):
         if backend == "jax":
@@ -625,8 +687,8 @@ class _LogDerivative:
     def __repr__(self):
         return f"derivative {self._nu} of {self._curve!r}"
 
-    def __call__(self, u, nu=0):
-        return self._curve(u, nu=self._nu + check_order(nu))
+    def __call__(self, u, nu=0, extrapolate=None):
+        return self._curve(u, nu=self._nu + check_order(nu), extrapolate=extrapolate)
 
     def derivative(self, nu=1):
         return _LogDerivative(self._curve, self._nu + check_order(nu))
@@ -643,31 +705,19 @@ def _keys_first(values, axis):
     if moved.ndim == 1:
         return moved, None, axis
     trailing = moved.shape[1:]
-    return np.ascontiguousarray(moved.reshape(moved.shape[0], -1)), trailing, axis
+    if moved.shape[0] < 2:
+        raise ValueError(f"need at least two keys along axis {axis}, got {moved.shape[0]} "
+                         f"(values of shape {values.shape})")
+    return np.ascontiguousarray(moved.reshape(moved.shape[0], math.prod(trailing))), trailing, axis
 
 
-def _check_extrapolate(extrapolate):
-    if isinstance(extrapolate, (bool, np.bool_)):
-        return bool(extrapolate)
-    if isinstance(extrapolate, str) and extrapolate == "hold":
-        return "hold"
-    raise ValueError(f"extrapolate must be True, False or 'hold', got {extrapolate!r}")
-
-
-def _scalar_bound(name, value):
-    value = real_array(name, value)
-    if value.ndim:
-        raise ValueError(f"{name} must be a scalar (an integration bound), got shape {value.shape}")
-    return float(value)
-
-
-def _power_derivatives(x1, x2, m1, m2, t, h, nu):
-    """The derivatives in u of the segment's cubic at t, orders 1..3 (and 0 beyond 3), u = u_k + h t."""
+def _power_derivatives(x1, x2, m1, m2, t, h):
+    """The first three derivatives in u of the segment's cubic at t, u = u_k + h t (their limits at t = +-inf)."""
     c2, c3 = power_coefficients(x1, x2, m1, m2)
-    first = (m1 + t * (2.0 * c2 + t * (3.0 * c3))) / h
-    second = (2.0 * c2 + t * (6.0 * c3)) / h / h
+    first = horner(np.stack(np.broadcast_arrays(3.0 * c3, 2.0 * c2, m1)), t) / h
+    second = horner(np.stack(np.broadcast_arrays(6.0 * c3, 2.0 * c2)), t) / h / h
     third = 6.0 * c3 / h / h / h * np.ones_like(t)
-    return [first, second, third] + [np.zeros_like(first)] * max(0, nu - 3)
+    return [first, second, third]
 
 
 def _exp_derivative(value, p, nu):
@@ -688,26 +738,77 @@ _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(20)
 _GL_NODES, _GL_WEIGHTS = (_GL_NODES + 1.0) / 2.0, _GL_WEIGHTS / 2.0
 
 
+#: How far below its maximum exp(PCHIP) is left out of an integral: e^-1000 of the peak is
+#: below every double's rounding, even over the widest span of doubles.
+_NEGLIGIBLE = 1000.0
+
+
 def _exp_cubic_integral(x1, x2, m1, m2, ta, tb):
-    """The integral of exp(P(t)) over [ta, tb], P the Hermite cubic, by 20-point Gauss-Legendre
-    on pieces over which P changes by at most about 1/2 (where 20 nodes reach double precision)."""
-    reach = max(1.0, abs(ta), abs(tb))
-    c2, c3 = power_coefficients(x1, x2, m1, m2)
-    slope_bound = abs(m1) + 2.0 * abs(c2) * reach + 3.0 * abs(c3) * reach ** 2
-    pieces = int(min(4096, max(1, math.ceil(2.0 * slope_bound * (tb - ta)))))
-    edges = np.linspace(ta, tb, pieces + 1)
-    width = np.diff(edges)[:, None]
-    t = edges[:-1, None] + width * _GL_NODES
-    return math.fsum((np.exp(hermite(x1, x2, m1, m2, t)) * _GL_WEIGHTS * width).ravel())
+    """The integral of exp(P(t)) over [ta, tb] (ends may be infinite), P the Hermite cubic.
+
+    P's critical points cut [ta, tb] into monotone runs; where P is more than
+    :data:`_NEGLIGIBLE` below its maximum the run is cut off; each kept run is
+    split where P crosses equally spaced levels at most 1/2 apart (so 20-point
+    Gauss-Legendre reaches double precision on every piece), and the pieces'
+    sum, scaled by exp(-max P), is summed exactly rounded.
+    """
+    c2, c3 = power_coefficients_rounded(x1, x2, m1, m2)
+    cubic = np.array([c3, c2, m1, x1], dtype=float)
+
+    def p(t):
+        return horner(cubic, t)
+    derivative = np.array([3.0 * c3, 2.0 * c2, m1])
+    slope = np.trim_zeros(derivative, "f")
+    turns = sorted(r.real for r in (np.roots(slope) if slope.size > 1 else [])
+                   if abs(r.imag) <= 1e-12 * (1.0 + abs(r.real)) and ta < r.real < tb)
+    edges = np.array([ta, *turns, tb], dtype=float)
+    levels = p(edges)
+    if (math.isinf(ta) and levels[0] > -math.inf) or (math.isinf(tb) and levels[-1] > -math.inf):
+        return math.inf                              # exp(P) does not vanish at an infinite end
+    top = float(np.max(levels))
+    if top == math.inf:
+        return math.inf                              # P overflows at a far end: so does the integral
+    floor = top - _NEGLIGIBLE
+    sums = []
+    for a, b, pa, pb in zip(edges[:-1], edges[1:], levels[:-1], levels[1:]):
+        if max(pa, pb) < floor:
+            continue
+        rising = pb >= pa
+
+        def before(t, level):
+            return p(t) < level if rising else p(t) > level
+        if min(pa, pb) < floor:                      # cut the run where P reaches the floor
+            cut = bisect_doubles(lambda t: before(t, floor), np.array(a), np.array(b))[1]
+            a, pa = (float(cut), floor) if rising else (a, pa)
+            b, pb = (b, pb) if rising else (float(cut), floor)
+        # Equal widths where P's steepest slope on the run allows few of them; else equal steps of P.
+        vertex = [-c2 / (3.0 * c3)] if c3 != 0.0 and a < -c2 / (3.0 * c3) < b else []
+        steepest = float(np.max(np.abs(horner(derivative, np.array([a, b, *vertex])))))
+        even = 2.0 * steepest * (b - a)
+        if even <= 256.0:
+            bounds = np.linspace(a, b, max(1, math.ceil(even)) + 1)
+        else:
+            inner = np.linspace(pa, pb, max(1, math.ceil(2.0 * abs(pb - pa))) + 1)[1:-1]
+            cuts = bisect_doubles(lambda t: before(t, inner), np.full(inner.shape, a), np.full(inner.shape, b))[1]
+            bounds = np.concatenate([[a], cuts, [b]])
+        width = np.diff(bounds)[:, None]
+        t = bounds[:-1, None] + width * _GL_NODES
+        with np.errstate(under="ignore"):
+            sums.append((np.exp(p(t) - top) * _GL_WEIGHTS * width).ravel())
+    total = math.fsum(np.concatenate(sums)) if sums else 0.0
+    scale = min(max(top, -700.0), 700.0)            # exp(top) in two factors: neither over- nor underflows early
+    with np.errstate(over="ignore", under="ignore"):
+        return float(np.exp(top - scale) * total * np.exp(scale))
 
 
-def _one_curve(spline, j):
-    """Curve j of a Spline of d curves, as a Spline of its own (the same tables)."""
-    one = Spline.__new__(Spline)
-    one._finish(spline.values[:, j].copy(), spline.knots, spline.uniform, spline.tangents, spline.ends, spline.log,
-                spline._keys[:, j].copy(), spline._m_left[:, j].copy(), spline._m_right[:, j].copy(),
-                spline.extrapolate)
-    return one
+def _sum(parts):
+    """The exactly rounded sum; inf - inf (unbounded pieces of both signs) is NaN, as SciPy's."""
+    try:
+        return math.fsum(parts)
+    except ValueError:
+        return math.nan
+    except OverflowError:                            # finite parts whose sum is beyond the doubles
+        return float(np.sum(parts))
 
 
 def _columns(h, keys):
@@ -745,6 +846,9 @@ def _knot_tangents(keys, h, rule, ends):
     missing slope counts as 0."""
     with np.errstate(over="ignore", invalid="ignore"):
         delta = np.diff(keys, axis=0) / h
+    if not np.all(np.isfinite(delta)):
+        raise ValueError("the slopes of successive values over their knot steps overflow the double "
+                         "range: scale the values down or the knots up")
     m = np.zeros(keys.shape)
     if ends == "one-sided" and keys.shape[0] == 2:
         m[:] = delta[0]                     # two keys: the straight line, as SciPy
@@ -762,7 +866,10 @@ def _knot_tangents(keys, h, rule, ends):
                              "overflow): scale the knots down")
         with np.errstate(all="ignore"):
             inner = tangents.harmonic(np, dp, dn, monotone=rule == "monotone", weights=(w1, w2))
-        m[1:-1] = np.where(np.isfinite(inner), inner, 0.0)
+        if not np.all(np.isfinite(inner)):
+            raise ValueError("the tangents overflow the double range (slopes of successive values over "
+                             "their knot steps beyond the largest double): scale the values down")
+        m[1:-1] = inner
     if ends == "one-sided":
         with np.errstate(all="ignore"):
             m[0] = _one_sided(h[0], h[1], delta[0], delta[1], rule == "monotone")

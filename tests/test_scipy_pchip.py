@@ -224,7 +224,7 @@ def test_bad_orders_and_modes_are_refused_by_name():
     for bad in (-1, 1.5, True, "1"):
         with pytest.raises(ValueError, match="nu"):
             s(0.5, nu=bad)
-    for bad in ("periodic", None, 2):
+    for bad in ("periodical", None, 2):
         with pytest.raises(ValueError, match="extrapolate"):
             Spline([0.0, 1.0], extrapolate=bad)
     with pytest.raises(ValueError, match="a must be a scalar"):
@@ -412,3 +412,171 @@ def test_from_a_scipy_users_attack():
     assert np.isnan(Spline([1.0, 2, 8], knots=[0, 1, 2.0], log=True, extrapolate=True).inverse(0.0))
     assert np.isnan(Spline([0.0, 1, 1.5, 3], knots=[0, 1, 3, 4.0], extrapolate=True).integrate(-1e300, 1e300))
     assert np.isnan(Spline([-1.0, 0, 1], knots=[0, 1, 2.0]).integrate(-np.inf, np.inf))
+
+
+# --- a second SciPy user's attack: the edges of the double range, huge orders, periodic curves ------------
+
+def _exact_derivative(s, u, nu):
+    """The nu-th derivative at u of the exact cubic of u's segment (the curve's double keys and tangents)."""
+    tables = s.inverse_tables
+    k = min(max(int(np.searchsorted(s.knots, u, side="right")) - 1, 0), s.knots.size - 2)
+    x1, x2, m1, m2 = (Fraction(float(a[k])) for a in (tables.keys, tables.keys[1:], tables.m_left, tables.m_right))
+    h = Fraction(float(s.knots[k + 1])) - Fraction(float(s.knots[k]))
+    t = (Fraction(float(u)) - Fraction(float(s.knots[k]))) / h
+    c2, c3 = 3 * (x2 - x1) - 2 * m1 - m2, m1 + m2 - 2 * (x2 - x1)
+    coefficients = [x1, m1, c2, c3]
+    for _ in range(nu):
+        coefficients = [j * c for j, c in enumerate(coefficients)][1:]
+    return sum(c * t ** j for j, c in enumerate(coefficients)) / h ** nu
+
+
+@pytest.mark.parametrize("step", [1e-110, 1e-40, 1e40, 1e110])
+def test_derivatives_and_antiderivatives_keep_knot_steps_far_from_one(step):
+    """Coefficients in each piece's own unit: h^3 under- or overflowing does not touch the derivatives."""
+    u = np.array([0.0, 1.0, 2.5, 3.0]) * step
+    s = Spline([0.0, 1.0, 3.0, 4.0], knots=u)
+    q = np.array([0.3, 1.2, 2.7]) * step
+    for nu in (1, 2):
+        want = np.array([float(_exact_derivative(s, x, nu)) for x in q])
+        if not np.all(np.isfinite(want)) or np.any(np.abs(want) < 1e-290):
+            continue
+        assert_allclose(s.derivative(nu)(q), want, rtol=1e-14)
+        assert_allclose(s(q, nu=nu), want, rtol=1e-14)
+    assert s.antiderivative()(u[-1]) == pytest.approx(s.integrate(u[0], u[-1]), rel=1e-14)
+    assert s.antiderivative().derivative()(q) == pytest.approx(s(q), rel=1e-14)
+
+
+def test_slopes_beyond_the_double_range_are_refused_not_zeroed():
+    with pytest.raises(ValueError, match="overflow"):
+        Spline([0.0, 1e300, 1.5e300], knots=[0.0, 1e-10, 1.0])
+    with pytest.raises(ValueError, match="overflow"):
+        Spline([0.0, 1e300, 1.5e300, 1.7e300], knots=[0.0, 1.0, 1.0 + 1e-10, 2.0])
+
+
+def test_lpchip_integrals_to_far_and_infinite_bounds_converge_or_diverge_without_warnings():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        falling = Spline([8.0, 2.0, 1.0], knots=[0.0, 1.0, 2.0], log=True, extrapolate=True)
+        rising = Spline([1.0, 2.0, 8.0], knots=[0.0, 1.0, 2.0], log=True, extrapolate=True)
+        # mirror images: the same integral from either side
+        assert falling.integrate(-np.inf, 0.0) == pytest.approx(rising.integrate(2.0, np.inf), rel=1e-13)
+        assert falling.integrate(-1e300, 0.0) == falling.integrate(-np.inf, 0.0)
+        assert falling.integrate(0.0, np.inf) == np.inf == falling.integrate(-1e300, 1e300)
+        assert Spline([1e-300, 1e-5, 1e300], knots=[0.0, 1, 2], log=True).integrate(0, 2) \
+            == pytest.approx(1.4010122108045854e+297, rel=1e-12)      # mpmath, 40 digits, exact cubics
+    import mpmath
+    mpmath.mp.dps = 30
+    base = Spline(np.log([8.0, 2.0, 1.0]), knots=[0.0, 1.0, 2.0], extrapolate=True)
+    exact = mpmath.quad(lambda x: mpmath.exp(mpmath.mpf(float(base(float(x))))), [-mpmath.inf, -5, 0])
+    assert falling.integrate(-np.inf, 0.0) == pytest.approx(float(exact), rel=1e-12)
+
+
+def test_the_continued_inverse_reaches_the_ends_of_the_doubles():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s = Spline([0.0, 1.0, 2.0], knots=[0.0, 1.0, 2.0], ends="flat", extrapolate=True)
+        line = Spline([0.0, 1.0], knots=[0.0, 1.0], extrapolate=True)          # two keys: the straight line
+        assert line.inverse(np.inf) == np.inf and line.inverse(-np.inf) == -np.inf
+        assert line.inverse(1e300) == 1e300 and line.inverse(-1e300) == -1e300
+        assert line.inverse(1.7e308) == 1.7e308
+        steep = Spline([0.0, 1e300], knots=[0.0, 1e-8], extrapolate=True)     # slope 1e308: u stays moderate
+        assert steep.inverse(1.5e308) == pytest.approx(1.5, rel=1e-15)
+        shallow = Spline([0.0, 1e-300], knots=[0.0, 1.0], extrapolate=True)  # y = 1 needs u = 1e300
+        assert shallow.inverse(1.0) == pytest.approx(1e300, rel=1e-15)
+        assert shallow.inverse(1e10) == np.inf                               # beyond the largest double
+        assert np.isnan(s.inverse(5.0))                                      # flat end: it turns at once
+        curve = Spline([0.0, 1.0, 2.0, 3.5], knots=[0.0, 1.0, 2.0, 3.0], extrapolate=True)
+        far = np.array([-0.7, -0.2, 3.2, 3.6])
+        assert_allclose(curve.inverse(curve(far)), far, rtol=1e-15)
+
+
+def test_from_scipy_keeps_periodic_extrapolation():
+    from scipy.interpolate import CubicHermiteSpline
+    x = np.array([0.0, 1.0, 2.5, 4.0])
+    y = np.array([1.0, 3.0, 2.0, 1.0])
+    obj = CubicHermiteSpline(x, y, [0.5, -0.2, -1.0, 0.5], extrapolate="periodic")
+    s = Spline.from_scipy(obj)
+    assert s.extrapolate == "periodic"
+    q = np.linspace(-9.0, 13.0, 97)
+    for nu in range(3):
+        assert_allclose(s(q, nu), obj(q, nu), rtol=1e-12, atol=1e-13)
+    for a, b in ((-3.0, 11.0), (5.5, -7.25), (0.5, 0.75)):
+        assert s.integrate(a, b) == pytest.approx(obj.integrate(a, b), rel=1e-12)
+    assert_allclose(s.derivative()(q), obj.derivative()(q), rtol=1e-12, atol=1e-13)
+    assert np.isnan(s.antiderivative()(-1.0))         # as SciPy's: not periodic, so no extrapolation
+    assert np.isnan(obj.antiderivative()(-1.0))
+    assert Spline([0.0, 1.0, 3.0], extrapolate="periodic")(2.5) == Spline([0.0, 1.0, 3.0])(0.5)
+
+
+def test_orders_beyond_the_degree_are_zero_at_once():
+    s = Spline([0.0, 1.0, 3.0], knots=[0.0, 1.0, 2.0])
+    assert s(0.5, nu=10 ** 18) == 0.0
+    assert s.derivative(10 ** 18)(0.5) == 0.0
+    assert s.derivative(2).derivative(10 ** 18)(0.5) == 0.0
+    with pytest.raises(ValueError, match="nu must be at most"):
+        s.antiderivative(10 ** 6)
+    with pytest.raises(ValueError, match="up to nu = 3"):
+        Spline([1.0, 2.0, 3.0], log=True)(0.5, nu=10 ** 18)
+
+
+def test_piecewise_polynomials_check_their_arguments_and_extrapolate_per_call():
+    s = Spline([0.0, 1.0, 3.0, 3.5], knots=[0.0, 1.0, 2.0, 4.0])
+    p = s.derivative()
+    for bad in (-1, 0.5, True):
+        with pytest.raises(ValueError, match="nu"):
+            p.derivative(bad)
+        with pytest.raises(ValueError, match="nu"):
+            p.antiderivative(bad)
+    with pytest.raises(ValueError, match="a must be a scalar"):
+        p.integrate([0.0, 1.0], 2.0)
+    with pytest.raises(ValueError, match="extrapolate"):
+        p(0.5, extrapolate="sometimes")
+    continued = Spline([0.0, 1.0, 3.0, 3.5], knots=[0.0, 1.0, 2.0, 4.0], extrapolate=True)
+    assert p(5.0) == 0.0                               # held: the derivative of a constant
+    assert p(5.0, extrapolate=True) == pytest.approx(continued(5.0, nu=1), rel=1e-15)
+    assert np.isnan(p(5.0, extrapolate=False))
+    assert p.integrate(-1.0, 5.0, extrapolate=True) == pytest.approx(continued(5.0) - continued(-1.0), rel=1e-14)
+    assert p.integrate(-1.0, 5.0) == pytest.approx(s(5.0) - s(-1.0), rel=1e-14)      # held: 3.5 - 0
+
+
+def test_a_piecewise_inverse_is_the_nearest_double_and_clamps_infinities():
+    rng = np.random.default_rng(5)
+    u = np.cumsum(rng.uniform(0.2, 2.0, 12))
+    distance = Spline(rng.uniform(0.5, 3.0, 12), knots=u).antiderivative()
+    y = np.linspace(distance(u[0]), distance(u[-1]), 2001)
+    x = distance.inverse(y)
+    error = np.abs(distance(x) - y)
+    for neighbour in (np.nextafter(x, np.inf), np.nextafter(x, -np.inf)):
+        inside = (neighbour >= u[0]) & (neighbour <= u[-1])
+        assert np.all(error[inside] <= np.abs(distance(neighbour) - y)[inside])
+    assert distance.inverse(np.inf) == u[-1] and distance.inverse(-np.inf) == u[0]
+    assert np.isnan(distance.inverse(np.nan))
+
+
+def test_integrals_of_many_curves_are_the_separate_curves_bits():
+    rng = np.random.default_rng(8)
+    u = np.cumsum(rng.uniform(0.2, 2.0, 9))
+    values = rng.uniform(0.5, 3.0, (9, 5))
+    together = Spline(values, knots=u, extrapolate=True).integrate(u[0] - 1.0, u[6] + 0.3)
+    apart = [Spline(values[:, j], knots=u, extrapolate=True).integrate(u[0] - 1.0, u[6] + 0.3) for j in range(5)]
+    assert together.shape == (5,) and np.array_equal(together, apart)
+    logs = Spline(values, knots=u, log=True).integrate(u[1], u[7])
+    assert np.array_equal(logs, [Spline(values[:, j], knots=u, log=True).integrate(u[1], u[7]) for j in range(5)])
+
+
+def test_huge_and_infinite_u_give_the_continued_cubics_limits_not_nan():
+    s = Spline([0.0, 1.0, 3.0, 4.0], knots=[0.0, 1.0, 2.0, 3.0], extrapolate=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert s(1e300) == -np.inf and s(np.inf) == -np.inf and s(-1e300) == np.inf == s(-np.inf)
+        assert [s(np.inf, nu) for nu in range(5)] == [-np.inf, -np.inf, -np.inf, s(10.0, 3), 0.0]
+        assert [s(np.inf, nu, extrapolate="hold") for nu in range(3)] == [4.0, 0.0, 0.0]
+        assert all(np.isnan(s(np.inf, nu, extrapolate=False)) for nu in range(3))
+
+
+def test_values_without_keys_are_refused_by_name():
+    for shape in ((0, 3), (1, 3), (0,)):
+        with pytest.raises(ValueError, match="at least two keys"):
+            Spline(np.zeros(shape))
+    with pytest.raises(ValueError, match="at least two keys"):
+        Spline(np.zeros((3, 1)), axis=1)
