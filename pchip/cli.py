@@ -1,4 +1,4 @@
-"""The command line: ``python -m pchip {reproduce,report,figures,shard,camera} ...``.
+"""The command line: ``python -m pchip {reproduce,report,figures,verify,readme,shard,camera,evaluate} ...``.
 
 This is the only module that talks to the user.  The modules below it raise
 ``ValueError`` or ``OSError`` with a clear message; here they become one line
@@ -162,6 +162,52 @@ def _camera(args):
         sys.stdout.write(text)
 
 
+def _load_solver(spec):
+    """The callable ``MODULE:FUNCTION`` names (FUNCTION may be dotted: Class.method);
+    ValueError in one line for a bad spec, a module that does not import, a missing or
+    non-callable name."""
+    import importlib
+    module_name, colon, function_name = spec.partition(":")
+    if not colon or not module_name or not function_name or ":" in function_name:
+        raise ValueError(f"expected MODULE:FUNCTION (for example mysolvers:bisect), got {spec!r}")
+    try:
+        obj = importlib.import_module(module_name)
+    except ModuleNotFoundError as exc:
+        raise ValueError(f"cannot import module {module_name!r}: no module named {exc.name!r} "
+                         "(run from the folder that holds it, or add that folder to PYTHONPATH)") from None
+    except Exception as exc:      # noqa: BLE001 -- the user's module failed while importing
+        raise ValueError(f"importing module {module_name!r} failed: {type(exc).__name__}: "
+                         + " ".join(str(exc).split())) from None
+    for part in function_name.split("."):
+        try:
+            obj = getattr(obj, part)
+        except AttributeError:
+            raise ValueError(f"module {module_name!r} has no {function_name!r}") from None
+    if not callable(obj):
+        raise ValueError(f"{spec} is not callable (its type is {type(obj).__name__})")
+    return obj
+
+
+def _evaluate(args):
+    from .study import evaluation, publish
+    solver = _load_solver(args.solver)
+    if args.plot:
+        from .study import figures            # before the measurement: it needs the study extra
+    result = evaluation.evaluate(solver, kind=args.kind, n=args.n, seed=args.seed, time_limit=args.time_limit,
+                                 name=args.solver)
+    print(result.table())
+    if args.plot:
+        fig = evaluation.comparison_figure(result, progress=sys.stderr.isatty())
+        try:
+            publish.make_folder(args.plot.parent)
+            with publish.replacing(args.plot, suffix=".png") as tmp:
+                figures.draw_into(fig, tmp, "png")
+        finally:
+            import matplotlib.pyplot as plt
+            plt.close(fig)
+        print(args.plot)
+
+
 def _out_option(parser, what):
     parser.add_argument("--out", metavar="DIR", type=Path, help=f"{what} (default: the current directory)")
 
@@ -247,6 +293,34 @@ def build_parser(prog=None):
     p.add_argument("--animate", metavar="ZOOM.gif", type=output_file(".gif"),
                    help="also write a GIF of the zoom (scale channel)")
     p.set_defaults(func=_camera)
+
+    p = sub.add_parser("evaluate", help="measure your own inverse solver as the study measures the solvers in use",
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       description="Run your solver, MODULE:FUNCTION, on the study's cases (random, increasing "
+                                   "and adversarial PCHIP segments, as in REPORT section 8) and print its errors "
+                                   "against the exact root t*, in ulps of t*, per set and overall, beside the "
+                                   "floor (the correctly rounded root of the doubles your solver is given).",
+                       epilog="The solver's arguments, by --kind:\n"
+                              "  hermite  f(x1, x2, m1, m2, y) -> t   the Hermite segment, tangents rounded to doubles\n"
+                              "  bezier   f(p1x, p2x, x) -> t         the CSS cubic-bezier() timing function, in [0, 1]\n"
+                              "  pchip    f(x0, x1, x2, x3, y) -> t   the four PCHIP keys\n"
+                              "It may take NumPy arrays (one call per set) or floats (one call per case): both\n"
+                              "are tried. Return NaN for no root. MODULE is imported as Python would from the\n"
+                              "current folder, e.g. mysolvers.py here gives mysolvers:bisect.")
+    p.add_argument("solver", metavar="MODULE:FUNCTION", help="the solver, e.g. mysolvers:bisect")
+    p.add_argument("--kind", choices=("hermite", "bezier", "pchip"), default="hermite",
+                   help="the form the solver takes (default hermite; see below)")
+    p.add_argument("--n", type=bounded_int(1, 10 ** 6), default=1000,
+                   help="cases per set (default 1000; the report uses 8000; the exact roots take about "
+                        "half a millisecond a case)")
+    p.add_argument("--seed", type=bounded_int(0, 2 ** 32 - 1), default=20140513,
+                   help="the cases' seed (default the study's, 20140513)")
+    p.add_argument("--time-limit", type=positive_float, default=60.0, metavar="SECONDS",
+                   help="stop with an error if one pass of the solver over one set takes longer (default 60)")
+    p.add_argument("--plot", metavar="FILE.png", type=output_file(".png"),
+                   help="also draw the study's error figure with your solver on top of the study's solvers, "
+                        "on the same cases (runs them too, in Python: slower than the measurement)")
+    p.set_defaults(func=_evaluate)
     return parser
 
 

@@ -453,9 +453,10 @@ def _solver_rows(rows):
             for name, r in rows.items()]
 
 
-def solver_table(rows):
-    """One set's solvers-in-use rows ({solver: row}) as a Markdown table."""
-    return _table(_SOLVER_HEADER, _solver_rows(rows))
+def solver_table(rows, first_column="solver"):
+    """One set's solvers-in-use rows ({solver: row}) as a Markdown table (``first_column``: the
+    heading of the column of the rows' names)."""
+    return _table([first_column] + _SOLVER_HEADER[1:], _solver_rows(rows))
 
 
 def _floor_line(floor, rows, by_keys):
