@@ -42,7 +42,7 @@ def build(out=DEFAULT_OUT, quiet=False, source=ROOT, **run_options):
 
 
 #: What the notebooks read: the results of `make reproduce`.
-REQUIRED_RESULTS = ("results/section3.json", "results/timing.json")
+REQUIRED_RESULTS = ("results/solvers_in_use.json", "results/solvers_in_use_machine.json")
 
 
 def missing_results(source=ROOT):

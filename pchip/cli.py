@@ -1,4 +1,4 @@
-"""The command line: ``python -m pchip {reproduce,report,figures,verify,readme,shard,camera,evaluate} ...``.
+"""The command line: ``python -m pchip {reproduce,render,report,figures,verify,readme,shard,camera,evaluate} ...``.
 
 This is the only module that talks to the user.  The modules below it raise
 ``ValueError`` or ``OSError`` with a clear message; here they become one line
@@ -85,9 +85,23 @@ def positive_float(text):
 
 def _reproduce(args):
     from .study import reproduce
+    if args.list:
+        print(reproduce.steps_table())
+        return
     scale = "quick" if args.quick else "full"
-    for path in reproduce.run(scale, args.out, progress=not args.no_progress and sys.stderr.isatty()):
+    for path in reproduce.run(scale, args.out, progress=not args.no_progress and sys.stderr.isatty(),
+                              only=args.only):
         print(path)
+
+
+def _render(args):
+    from .study import render
+    written = render.render(args.source, args.out)
+    for path in written:
+        print(path)
+    if not written:
+        print("everything rendered matches what is there (figures within their tolerance): nothing written",
+              file=sys.stderr)
 
 
 def _report(args):
@@ -208,6 +222,18 @@ def _evaluate(args):
         print(args.plot)
 
 
+#: The artefacts ``reproduce --only`` takes (pchip.study.artefacts.ARTEFACTS, listed here so that
+#: --help needs no study import).
+_ARTEFACTS = ("root_selection", "robustness", "hypotheses", "error_split", "fig4_base", "solvers_in_use",
+              "machine", "timing")
+
+
+def _artefact_name(text):
+    if text not in _ARTEFACTS:
+        raise argparse.ArgumentTypeError(f"unknown artefact {text!r}: choose one of {', '.join(_ARTEFACTS)}")
+    return text
+
+
 def _out_option(parser, what):
     parser.add_argument("--out", metavar="DIR", type=Path, help=f"{what} (default: the current directory)")
 
@@ -227,11 +253,26 @@ def build_parser(prog=None):
                         "written to build/quick unless --out is given")
     _out_option(p, "write DIR/results and DIR/figures")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    p.add_argument("--only", metavar="ARTEFACT", type=_artefact_name,
+                   help="recompute one artefact (" + ", ".join(_ARTEFACTS) + "), keep the others in "
+                        "OUT/results as they are, and render again what reads it")
+    p.add_argument("--list", action="store_true", help="print the steps (what each reads and writes) and exit")
     p.set_defaults(func=_reproduce)
 
+    p = sub.add_parser("render", help="every figure, REPORT.md, machine.md and README's block from the results",
+                       description="Render every committed figure, results/REPORT.md, results/machine.md and "
+                                   "README.md's generated block from the JSON and NPZ files in SOURCE/results, "
+                                   "without rerunning any experiment (under a minute). A figure within its "
+                                   "tolerance of the one already in OUT is kept.")
+    p.add_argument("--from", dest="source", metavar="SOURCE", type=Path,
+                   help="read SOURCE/results and SOURCE/README.md (default: the current directory)")
+    p.add_argument("--out", metavar="DIR", type=Path,
+                   help="write DIR/results, DIR/figures and DIR/README.md (default: SOURCE)")
+    p.set_defaults(func=_render)
+
     p = sub.add_parser("report", help="rewrite REPORT.md and machine.md from the JSON results",
-                       description="Render OUT/results/REPORT.md from an existing "
-                                   "OUT/results/section3.json (no experiment is rerun).")
+                       description="Render OUT/results/REPORT.md and machine.md from the artefacts in "
+                                   "OUT/results (no experiment is rerun).")
     _out_option(p, "use DIR/results and DIR/figures")
     p.set_defaults(func=_report)
 
@@ -255,7 +296,7 @@ def build_parser(prog=None):
     p.set_defaults(func=_verify)
 
     p = sub.add_parser("readme", help="rewrite README.md's generated block from the results",
-                       description="Render the results block of OUT/README.md from OUT/results/section3.json "
+                       description="Render the results block of OUT/README.md from the artefacts in OUT/results "
                                    "(a full-scale run).")
     _out_option(p, "use DIR/README.md and DIR/results")
     p.set_defaults(func=_readme)
@@ -359,7 +400,7 @@ def main(argv=None):
 
 
 #: The commands whose --out is a folder they write (report and readme read theirs, so it must exist).
-_WRITES_INTO_OUT = ("reproduce", "figures", "verify")
+_WRITES_INTO_OUT = ("reproduce", "render", "figures", "verify")
 
 
 def _prepare_outputs(args):

@@ -88,9 +88,14 @@ def test_quick_reproduction_writes_every_file(quick_runs):
     assert [p.name for p in d.iterdir() if p.name.startswith(".")] == []      # no staging left behind
     for name in [f"fig{k}.{ext}" for k in range(1, 7) for ext in ("png", "pdf")]:
         assert (d / "figures" / name).stat().st_size > 0
-    for name in ("section3.json", "machine.json", "timing.json", "REPORT.md", "machine.md"):
+    from pchip.study import artefacts
+    for module in artefacts.ARTEFACTS.values():
+        for name in module.OUTPUTS:
+            assert (d / "results" / name).stat().st_size > 0, name
+    for name in ("REPORT.md", "machine.md"):
         assert (d / "results" / name).stat().st_size > 0
-    data = json.loads((d / "results" / "section3.json").read_text())
+    data = artefacts.load_all(d / "results")
+    assert data["scale"] == "quick"
     rs = data["root_selection"]
     for dist in ("unordered", "increasing"):
         assert {"samples", "t1", "t2", "t3", "poly2", "none"} <= set(rs[dist])
@@ -99,18 +104,17 @@ def test_quick_reproduction_writes_every_file(quick_runs):
     assert {"samples", "distribution", "analytic", "newton", "paper"} <= set(rob)
     assert set(rob["analytic"]) == {"1e-16", "1e-15", "1e-14", "1e-9", "1e-8", "1e-7"}
     assert all(isinstance(v, int) for v in rob["newton"].values())
-    assert "timing" not in data and data["libm"] == "correctly-rounded"
     assert all(h["dtype"] == "float64" for h in data["hypotheses"])
-    t = json.loads((d / "results" / "timing.json").read_text())
+    t = data["timing"]
     assert {"calls", "newton_ns_per_call", "analytic_ns_per_call", "analytic_over_newton",
             "paper_analytic_over_newton", "platform"} <= set(t)
     assert t["paper_analytic_over_newton"] == 2.0
-    machine = json.loads((d / "results" / "machine.json").read_text())
+    machine = data["machine"]
     assert {"cpu", "numpy_simd", "libc", "numpy", "jax"} <= set(machine["platform"])
     assert {h["dtype"] for h in machine["hypotheses"]} == {"float32", "longdouble"}
 
 
-MACHINE = ("timing.json", "machine.json", "machine.md")
+MACHINE = ("timing.json", "machine.json", "machine.md", "solvers_in_use_machine.json")
 
 
 def test_quick_reproduction_is_deterministic(quick_runs):
@@ -128,7 +132,10 @@ def test_quick_reproduction_is_portable(quick_runs):
     within the tolerance, and verify says so."""
     from pchip.study import compare, verify
     a, other = quick_runs[0], quick_runs[3]
-    for name in ("section3.json", "REPORT.md"):
+    from pchip.study import artefacts
+    portable = [name for m in artefacts.ARTEFACTS.values() if m.PORTABLE for name in m.OUTPUTS
+                if not name.startswith("solvers_in_use_machine")]
+    for name in portable + ["REPORT.md"]:
         assert (a / "results" / name).read_bytes() == (other / "results" / name).read_bytes(), name
     for png in sorted((a / "figures").glob("*.png")) + sorted((a / "figures").glob("*.gif")):
         assert compare.images_match(png, other / "figures" / png.name), png.name
@@ -139,19 +146,21 @@ def test_quick_reproduction_is_portable(quick_runs):
 def test_verify_reports_a_tampered_number_and_a_tampered_figure(quick_runs, tmp_path):
     from PIL import Image
 
-    from pchip.study import report
+    from pchip.study import artefacts, report, verdicts
     committed = tmp_path / "committed"
     shutil.copytree(quick_runs[0], committed)
-    data = json.loads((committed / "results" / "section3.json").read_text())
+    results = artefacts.load_all(committed / "results")
     (committed / "README.md").write_text(report.replace_block(
-        "# x\n<!-- results:start -->\n<!-- results:end -->\n", "results", report.readme_summary(data)))
+        "# x\n<!-- results:start -->\n<!-- results:end -->\n", "results",
+        report.readme_summary(results, verdicts.portable(results))))
+    data = json.loads((committed / "results" / "robustness.json").read_text())
     fresh = quick_runs[1]
     ok = subprocess.run([sys.executable, "-m", "pchip", "verify", "--committed", str(committed),
                          "--fresh", str(fresh)], capture_output=True, text=True, cwd=tmp_path)
     assert ok.returncode == 0, ok.stdout + ok.stderr
     assert "0 failed" in ok.stdout.splitlines()[-1]
-    data["robustness"]["analytic"]["1e-16"] += 1
-    (committed / "results" / "section3.json").write_text(json.dumps(data, indent=1) + "\n")
+    data["data"]["analytic"]["1e-16"] += 1
+    (committed / "results" / "robustness.json").write_text(json.dumps(data, indent=1) + "\n")
     png = committed / "figures" / "fig2.png"
     image = Image.open(png).convert("RGB")
     image.paste((0, 0, 0), (100, 100, 160, 160))
@@ -160,7 +169,7 @@ def test_verify_reports_a_tampered_number_and_a_tampered_figure(quick_runs, tmp_
                           "--fresh", str(fresh)], capture_output=True, text=True, cwd=tmp_path)
     assert bad.returncode == 1, bad.stderr
     lines = {line.split()[0]: line for line in bad.stdout.splitlines() if line.strip()}
-    assert "DIFFERS" in lines["results/section3.json"] and "robustness/analytic/1e-16" in lines["results/section3.json"]
+    assert "DIFFERS" in lines["results/robustness.json"] and "data/analytic/1e-16" in lines["results/robustness.json"]
     assert "DIFFERS" in lines["figures/fig2.png"] and "RMS" in lines["figures/fig2.png"]
     assert "machine" in lines["results/timing.json"]
 

@@ -166,8 +166,8 @@ def test_report_writes_both_files_or_neither(tmp_path):
     import shutil
     results = tmp_path / "results"
     results.mkdir()
-    for name in ("section3.json", "machine.json", "timing.json"):
-        shutil.copy(ROOT / "results" / name, results / name)
+    for path in (ROOT / "results").glob("*.json"):
+        shutil.copy(path, results / path.name)
     (results / "REPORT.md").write_text("old")
     (results / "machine.md").mkdir()
     out = run("report", "--out", str(tmp_path), cwd=tmp_path)

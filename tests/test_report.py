@@ -1,17 +1,17 @@
-"""pchip.study.report: the rendering of REPORT.md's sections."""
-from pchip.study import experiments, report
+"""pchip.study.report (the rendering of REPORT.md's sections) and pchip.study.verdicts (their rules)."""
+from pchip.study import artefacts, experiments, report, verdicts
 
 
 def test_split_section_renders_correctly_rounded():
     s = experiments.error_split("increasing", 200, seed=2)
     s = {k: v for k, v in s.items() if k != "arrays"}
-    text = report._split_section({"increasing": s}, lambda name: name)
+    over = {"increasing": {m: verdicts.over_represented(s, m) for m in ("analytic", "newton")}}
+    text = report._split_section({"increasing": s}, over, lambda name: name)
     assert "correctly rounded (%)" in text and "within 1 ulp (%)" in text
     row = next(line for line in text.splitlines() if line.startswith("| accurate |"))
     assert report._fmt(s["methods"]["accurate"]["ulps"]["correctly_rounded"], 2) in row
 
 
-import json  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import pytest  # noqa: E402
@@ -24,37 +24,44 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_the_verdict_rules():
     n = 10 ** 6
     # the exact test separates the two rand() readings against the paper's 17 / 2 / 0 and 23
-    assert report.count_verdict(16, n, 17).verdict == "agrees"
-    assert report.count_verdict(33, n, 17).verdict == "differs"
-    assert report.count_verdict(21, n, 23).verdict == "agrees"
-    assert report.count_verdict(40, n, 23).verdict == "differs"
-    assert report.count_verdict(1, n, 17).verdict == "differs"
+    assert verdicts.count_verdict(16, n, 17).verdict == "agrees"
+    assert verdicts.count_verdict(33, n, 17).verdict == "differs"
+    assert verdicts.count_verdict(21, n, 23).verdict == "agrees"
+    assert verdicts.count_verdict(40, n, 23).verdict == "differs"
+    assert verdicts.count_verdict(1, n, 17).verdict == "differs"
     # counts that small cannot decide, at any scale; a quick run's 1e5 cases cannot tell 17 in 1e6 from 0
-    assert report.count_verdict(4, n, 2).verdict == "too few cases to decide"
-    assert report.count_verdict(0, 10 ** 5, 17).verdict == "too few cases to decide"
-    assert report.count_verdict(0, 10 ** 6, 17).verdict == "differs"
+    assert verdicts.count_verdict(4, n, 2).verdict == "too few cases to decide"
+    assert verdicts.count_verdict(0, 10 ** 5, 17).verdict == "too few cases to decide"
+    assert verdicts.count_verdict(0, 10 ** 6, 17).verdict == "differs"
     ours = {"t1_of_t1_t2": 4.4, "t2_of_t1_t2": 95.6, "t3": 0.1}
-    assert report.roots_agree(ours, PAPER["root_selection"]["unordered"])
-    assert not report.roots_agree({**ours, "t3": 0.7}, PAPER["root_selection"]["unordered"])
-    assert report.timing_agrees(2.25) and not report.timing_agrees(1.2)
-    hits, closest = report.fig4_answer([["a", "b", "c", 3.1462], ["d", "e", "f", 3.0]])
+    assert verdicts.roots_agree(ours, PAPER["root_selection"]["unordered"])
+    assert not verdicts.roots_agree({**ours, "t3": 0.7}, PAPER["root_selection"]["unordered"])
+    assert verdicts.timing_agrees(2.25) and not verdicts.timing_agrees(1.2)
+    hits, closest = verdicts.fig4_answer([["a", "b", "c", 3.1462], ["d", "e", "f", 3.0]])
     assert len(hits) == 1 and closest[3] == 3.1462
+
+
+def _committed():
+    return artefacts.load_all(ROOT / "results")
+
+
+def _summary(data):
+    return report.readme_summary(data, verdicts.portable(data))
 
 
 def test_readme_agrees_with_the_committed_results():
     readme = (ROOT / "README.md").read_text()
-    data = json.loads((ROOT / "results" / "section3.json").read_text())
-    assert report.replace_block(readme, "results", report.readme_summary(data)) == readme, \
+    assert report.replace_block(readme, "results", _summary(_committed())) == readme, \
         "README's generated block is not the committed results': run `make readme`"
 
 
 def test_the_summary_renders_its_verdicts():
-    data = json.loads((ROOT / "results" / "section3.json").read_text())
-    text = report.readme_summary(data)
+    data = _committed()
+    text = _summary(data)
     assert "Root selection reproduces" in text
     rs = data["root_selection"]
     moved = {**data, "root_selection": {**rs, "unordered": {**rs["unordered"], "t3": 2.0}}}
-    assert "Root selection differs" in report.readme_summary(moved)
+    assert "Root selection differs" in _summary(moved)
     for value in ("10 / 2 / 0", "17 / 2 / 0"):            # paper values come from the one table
         assert value in text
     assert "3.146" in text and "184591" not in text
@@ -86,20 +93,20 @@ def test_a_quick_run_never_contradicts_the_full_one():
     """The rules at the quick scale (the sample sizes of reproduce --quick) on the committed full-scale
     results, thinned: every verdict is the full run's or 'too few cases to decide'."""
     import numpy as np
-    from pchip.study.reproduce import SCALES
-    data = json.loads((ROOT / "results" / "section3.json").read_text())
+    from pchip.study.scales import SCALES
+    data = _committed()
     factor = SCALES["quick"]["hypotheses"] / SCALES["full"]["hypotheses"]
-    full = {h["hypothesis"]: report.hypothesis_verdict(h) for h in data["hypotheses"]}
+    full = {h["hypothesis"]: verdicts.hypothesis_verdict(h) for h in data["hypotheses"]}
     assert full["15-bit rand()/(RAND_MAX+1) inputs"][1:3] == ("explained", "explained")
     assert full["15-bit rand()/RAND_MAX inputs"][1] == "not explained"
     for rng in [None] + [np.random.default_rng(seed) for seed in range(20)]:
         quick = _thinned(data, factor, rng)
         for h in quick["hypotheses"]:
-            for q, f in zip(report.hypothesis_verdict(h), full[h["hypothesis"]]):
+            for q, f in zip(verdicts.hypothesis_verdict(h), full[h["hypothesis"]]):
                 assert q in (f, "too few cases to decide"), (h["hypothesis"], q, f)
-        summary = report.render(quick, quick["fig4_base"], "figures", "results").split("## 1.")[0]
+        summary = report.render(quick, verdicts.portable(quick), "figures", "results").split("## 1.")[0]
         assert "Robustness, Newton: too few cases to decide" in summary
         assert "Robustness, analytic: not reproduced" in summary       # 1e5 cases decide 79916 against 1
-        text = report.readme_summary(quick)
+        text = _summary(quick)
         assert "not reproduced" not in text and "differ with NumPy's uniforms" not in text or \
             "not explained" in full["as published: float64, NumPy uniforms"]

@@ -1,13 +1,13 @@
 """pchip.study.reproduce: a run that fails or is interrupted changes nothing and leaves nothing behind."""
 import pytest
 
-from pchip.study import figures, reproduce
+from pchip.study import figures, publish, reproduce
 
 
 def existing_outputs(out):
     (out / "results").mkdir(parents=True)
     (out / "figures").mkdir()
-    (out / "results" / "section3.json").write_text('{"committed": true}\n')
+    (out / "results" / "root_selection.json").write_text('{"committed": true}\n')
     (out / "figures" / "fig1.png").write_bytes(b"committed figure")
     return {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
 
@@ -52,7 +52,7 @@ def test_a_failed_publish_puts_everything_back(tmp_path, monkeypatch):
 
     monkeypatch.setattr(os, "replace", fail_on_results)
     with pytest.raises(PermissionError):
-        reproduce._publish(stage, out)
+        publish.publish_tree(stage, out)
     monkeypatch.setattr(os, "replace", real)
     assert {str(p.relative_to(out)): p.read_text() for p in out.rglob("*") if p.is_file()} == {
         rel: f"old {rel}" for rel in ("figures/a.png", "figures/b.pdf", "results/c.json", "results/d.md")}

@@ -14,7 +14,7 @@ PDF = b"%PDF-1.4\n1 0 obj << /Type /Page >> endobj\n%%EOF\n"
 def tree(root):
     (root / "results").mkdir(parents=True)
     (root / "figures").mkdir()
-    (root / "results" / "section3.json").write_text(json.dumps({"a": 1, "b": [1, 2]}))
+    (root / "results" / "root_selection.json").write_text(json.dumps({"a": 1, "b": [1, 2]}))
     for name in ("machine.json", "timing.json"):
         (root / "results" / name).write_text("{}")
     (root / "results" / "machine.md").write_text("this machine\n")
@@ -60,10 +60,10 @@ def test_a_broken_pdf_is_not_excused_by_its_png(tmp_path):
 
 def test_numbers_corrupt_json_and_missing_files_fail(tmp_path):
     a, b = tree(tmp_path / "a"), tree(tmp_path / "b")
-    (b / "results" / "section3.json").write_text(json.dumps({"a": 1, "b": [1, 3]}))
-    assert "/b/1: 2 != 3" in rows(a, b)["results/section3.json"][3]
-    (b / "results" / "section3.json").write_text('{"a": ')
-    assert rows(a, b)["results/section3.json"][2:] == ("DIFFERS", "not valid JSON (fresh)")
+    (b / "results" / "root_selection.json").write_text(json.dumps({"a": 1, "b": [1, 3]}))
+    assert "/b/1: 2 != 3" in rows(a, b)["results/root_selection.json"][3]
+    (b / "results" / "root_selection.json").write_text('{"a": ')
+    assert rows(a, b)["results/root_selection.json"][2:] == ("DIFFERS", "not valid JSON (fresh)")
     (b / "results" / "timing.json").unlink()
     (b / "results" / "machine.json").write_text("garbage")
     r = rows(a, b)

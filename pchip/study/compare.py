@@ -1,6 +1,6 @@
 """Comparing a fresh run with the committed one: numbers exactly, images within a tolerance.
 
-The portable numbers (``section3.json``, ``REPORT.md``) are the same bits on
+The portable numbers (the portable artefacts' JSON and NPZ files, ``REPORT.md``) are the same bits on
 every machine and are compared exactly.  A few figures plot data computed
 with NumPy's exp and log (LPCHIP, Figs. 4-6 and the camera's zoom), whose
 last bits depend on the CPU, so their pixels may move slightly from machine
@@ -10,8 +10,8 @@ to machine: images are compared by the RMS of their pixel differences
 byte-identical (:data:`EXACT_FIGURES`).  A PDF is judged with its PNG: where
 the PNG moved within the tolerance, the PDF must still be a PDF with the same
 number of pages.  The machine files (``machine.json``, ``machine.md``,
-``timing.json``) describe the machine that ran: they must exist (and the
-JSON ones parse), their contents are only reported.
+``timing.json``, ``solvers_in_use_machine.json``) describe the machine that
+ran: they must exist (and the JSON ones parse), their contents are only reported.
 """
 from __future__ import annotations
 
@@ -29,7 +29,8 @@ IMAGE_TOLERANCE = 1.0
 EXACT_FIGURES = ("fig1", "fig2", "fig3")
 
 #: Files that describe the machine of the run (reported, never compared).
-MACHINE_FILES = ("results/machine.json", "results/machine.md", "results/timing.json")
+MACHINE_FILES = ("results/machine.json", "results/machine.md", "results/timing.json",
+                 "results/solvers_in_use_machine.json")
 
 
 def _frames(path):

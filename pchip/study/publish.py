@@ -21,7 +21,7 @@ import tempfile
 import threading
 from pathlib import Path
 
-__all__ = ["replacing", "write_text", "write_bytes", "write_json", "check_writable", "make_folder", "make_folders", "all_or_nothing", "INTERRUPTED",
+__all__ = ["publish_tree", "replacing", "write_text", "write_bytes", "write_json", "check_writable", "make_folder", "make_folders", "all_or_nothing", "INTERRUPTED",
            "raise_if_interrupted"]
 
 #: Set by the command line's SIGINT handler: an interrupt that Python had to
@@ -190,3 +190,54 @@ def write_json(path, data):
 def check_writable(path):
     """Raise OSError (naming the problem) unless ``path`` could be written."""
     _target(path)
+
+
+def _images_match(old, new, name):
+    from .compare import images_match
+    return images_match(old, new, name)
+
+
+def publish_tree(stage, out):
+    """Move every file of ``stage`` to the same place under ``out``, all or
+    nothing: each replaced file is kept (a hard link, else a copy) until the
+    last one is in place, and put back if any move fails or is interrupted.
+    A file with the existing one's bytes, and a figure within the tolerance of
+    the existing one, keep the existing one (a PNG or GIF, and the PNG's PDF).
+    Returns the paths written."""
+    files = sorted(p.relative_to(stage) for p in stage.rglob("*") if p.is_file())
+    keep = set()
+    for rel in files:
+        old, new = out / rel, stage / rel
+        if not old.is_file():
+            continue
+        if old.read_bytes() == new.read_bytes():
+            keep.add(rel)
+        elif rel.suffix in (".png", ".gif") and _images_match(old, new, rel.name):
+            keep |= {rel, rel.with_suffix(".pdf")}
+    files = [rel for rel in files if rel not in keep]
+    backups = stage / ".replaced"
+    done = []                                          # (target, backup or None)
+    raise_if_interrupted()
+    try:
+        for i, rel in enumerate(files):
+            target = out / rel
+            target.parent.mkdir(parents=True, exist_ok=True)
+            backup = None
+            if target.exists():
+                backup = backups / str(i)
+                backup.parent.mkdir(exist_ok=True)
+                try:
+                    os.link(target, backup)
+                except OSError:
+                    shutil.copy2(target, backup)
+            os.replace(stage / rel, target)
+            done.append((target, backup))
+            raise_if_interrupted()
+    except BaseException:
+        for target, backup in reversed(done):
+            if backup is not None:
+                os.replace(backup, target)
+            else:
+                target.unlink(missing_ok=True)
+        raise
+    return [target for target, _ in done]

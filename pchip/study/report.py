@@ -1,95 +1,20 @@
 """results/REPORT.md, results/machine.md and README's summary: the paper's Section III beside ours.
 
-Rendered from the numbers of one ``reproduce`` run: every number comes from
-``section3.json`` (portable), ``machine.json`` or ``timing.json`` (this
-machine), every paper value from :data:`pchip.study.experiments.PAPER`, and
-every verdict from the rules below, which the report states.
+Prose only: every number comes from the stored artefacts of one ``reproduce``
+run (:func:`pchip.study.artefacts.load_all`), every paper value from
+:data:`pchip.study.experiments.PAPER`, and every verdict from
+:mod:`pchip.study.verdicts` (computed once by the caller and passed in),
+whose rules the report states.
 """
 from __future__ import annotations
 
 import os
 
-from . import count_test, timing
+from . import count_test
 from .experiments import PAPER, THRESHOLDS
+from .verdicts import COUNT_RULE, ENRICHMENT, ROOT_TOLERANCE, T3_TOLERANCE, TIMING_TOLERANCE, TRAITS
 
-__all__ = ["ROOT_TOLERANCE", "T3_TOLERANCE", "TIMING_TOLERANCE", "ENRICHMENT", "count_verdict", "roots_agree",
-           "timing_agrees", "hypothesis_verdict", "ranked_hypotheses", "fig4_answer", "render", "render_machine",
-           "readme_summary", "replace_block", "solver_table", "failing_solvers"]
-
-#: Root-selection percentages agree within the rounding of the paper's
-#: printed values: t1 and t2 are integers (4 / 96, 44 / 56), t3 has one
-#: decimal (~0.1, ~0.4).
-ROOT_TOLERANCE = 0.5
-T3_TOLERANCE = 0.05
-#: The timing ratio agrees within this much of the paper's.
-TIMING_TOLERANCE = timing.TIMING_TOLERANCE
-
-
-#: The thresholds of each method's counts that the paper reports.
-COUNTS = {"analytic": ("1e-16", "1e-15", "1e-14"), "newton": ("1e-9", "1e-8", "1e-7"),
-          "newton_delta_1e-8": ("1e-9",)}
-_RULE = (f"a count is compared with the paper's (out of {count_test.PAPER_SAMPLES:,} cases) by the exact "
-         "conditional test of two Poisson counts at the sample sizes they were drawn at (two-sided, "
-         f"level {count_test.ALPHA:g}); where the paper's rate predicts fewer than {count_test.MIN_EXPECTED} "
-         f"cases in our sample, only a difference at p < {count_test.STRONG:g} is called one, and otherwise "
-         "the verdict is 'too few cases to decide'")
-
-
-def count_verdict(ours, n_ours, paper):
-    """:class:`pchip.study.count_test.Comparison` of our count (out of ``n_ours``) with the paper's."""
-    return count_test.compare(ours, n_ours, paper)
-
-
-def _group_status(comparisons):
-    """'explained' (none differs, one agrees at least), 'not explained', or too few to decide."""
-    verdicts = [c.verdict for c in comparisons]
-    if "differs" in verdicts:
-        return "not explained"
-    return "explained" if "agrees" in verdicts else count_test.TOO_FEW
-
-
-def roots_agree(ours, paper):
-    """Root selection agrees: t1, t2 (the paper's normalisation) within 0.5 points,
-    t3 within 0.05 (the rounding of the paper's printed values)."""
-    return (abs(ours["t1_of_t1_t2"] - paper["t1"]) <= ROOT_TOLERANCE
-            and abs(ours["t2_of_t1_t2"] - paper["t2"]) <= ROOT_TOLERANCE
-            and abs(ours["t3"] - paper["t3"]) <= T3_TOLERANCE)
-
-
-def timing_agrees(ratio, paper=PAPER["analytic_over_newton"]):
-    """The analytic / Newton time ratio agrees within 0.3 of the paper's (:func:`pchip.study.timing.ratio_agrees`)."""
-    return timing.ratio_agrees(ratio, paper)
-
-
-def hypothesis_verdict(h, paper=PAPER["robustness"]):
-    """The status of each count group under hypothesis ``h`` ('explained', 'not explained' or too few
-    to decide): (analytic, Newton, Newton with delta 1e-8, Newton stopped on the residual)."""
-    n = h["samples"]
-
-    def group(counts, method, paper_method=None):
-        return _group_status([count_verdict(counts[t], n, paper[paper_method or method][t]) for t in COUNTS[method]])
-
-    return (group(h["analytic"], "analytic"), group(h["newton"], "newton"),
-            group(h["newton_delta_1e-8"], "newton_delta_1e-8"),
-            group(h["newton_residual_stop"], "newton", "newton"))
-
-
-def ranked_hypotheses(hyps, method, paper=PAPER["robustness"]):
-    """Hypotheses from best to worst: the Poisson log-likelihood of the paper's counts of ``method``
-    ("analytic", or "newton" with its delta 1e-8 count) under the rates each one measured."""
-    def score(h):
-        pairs = [(h[method][t], paper[method][t]) for t in COUNTS[method]]
-        if method == "newton":
-            pairs.append((h["newton_delta_1e-8"]["1e-9"], paper["newton_delta_1e-8"]["1e-9"]))
-        return count_test.log_likelihood(pairs, h["samples"])
-    return sorted(((score(h), h["hypothesis"]) for h in hyps), reverse=True)
-
-
-def fig4_answer(zoom, paper=PAPER["fig4_base"]):
-    """(hits, closest): the readings of Fig. 4's threshold that give the paper's base, and the nearest one."""
-    hits = [r for r in zoom if r[3] is not None and abs(r[3] - paper) < 5e-4]
-    closest = min((r for r in zoom if r[3] is not None and r[3] == r[3]), key=lambda r: abs(r[3] - paper))
-    return hits, closest
+__all__ = ["render", "render_machine", "readme_summary", "replace_block", "solver_table"]
 
 
 def _triple(values, fmt="g"):
@@ -123,26 +48,25 @@ def _paper_counts(method, thresholds):
     return " / ".join(str(PAPER["robustness"][method][t]) for t in thresholds)
 
 
-def _root_rows(rs, distributions=("unordered", "increasing")):
-    rows, verdicts = [], []
+def _root_rows(rs, agree, distributions=("unordered", "increasing")):
+    rows = []
     for d in distributions:
         ours = rs[d]
-        ok = roots_agree(ours, PAPER["root_selection"][d])
-        verdicts.append(ok)
+        ok = agree[d]
         rows.append([d, _paper_roots(d),
                      f"{ours['t1_of_t1_t2']:.2f} / {ours['t2_of_t1_t2']:.2f} / {ours['t3']:.3f}",
                      f"{ours['t1']:.2f} / {ours['t2']:.2f} / {ours['t3']:.3f}",
                      _fmt(ours["poly2"], 4), _fmt(ours["none"], 4), str(ours["samples"]),
                      "reproduces" if ok else "differs"])
-    return rows, all(verdicts)
+    return rows
 
 
 _ROOT_HEADER = ["inputs", "paper t1 / t2 / t3 (%)", "ours, paper's normalisation", "ours, t1 + t2 + t3 = 100",
                 "Poly2 (%)", "none (%)", "samples", "verdict"]
 
 
-def _root_section(rs):
-    rows, ok = _root_rows(rs)
+def _root_section(rs, agree):
+    rows = _root_rows(rs, agree)
     text = [
         "## 1. Root selection (Section III, last paragraph)",
         "",
@@ -165,44 +89,38 @@ def _root_section(rs):
         "The other natural way to draw increasing keys, sorting four uniforms (`sorted`), gives "
         f"{rs['sorted']['t1_of_t1_t2']:.2f} / {rs['sorted']['t2_of_t1_t2']:.2f} / {rs['sorted']['t3']:.3f} % "
         f"({rs['sorted']['samples']} cases), "
-        + ("also within the rule" if roots_agree(rs["sorted"], PAPER["root_selection"]["increasing"]) else
+        + ("also within the rule" if agree["sorted"] else
            f"further from the paper's {_paper_roots('increasing')}") + "; we keep the partial sums.",
     ]
-    return "\n".join(text), ok
+    return "\n".join(text)
 
 
-def _count_cell(ours, n, paper):
-    c = count_verdict(ours, n, paper)
-    return f"{ours} (paper {paper}: {c.verdict}, p = {c.p_value:.2g})"
-
-
-def _count_rows(rob, methods, distribution_rob=None):
+def _count_rows(rob, methods, counts):
     rows = []
     for method in methods:
-        ours = rob[method]
         cells = [method]
         for th in THRESHOLDS:
-            p = PAPER["robustness"].get(method, {}).get(th)
-            o = ours[th]
-            cells.append(f"{o}" if p is None else _count_cell(o, rob["samples"], p))
+            c = counts.get(method, {}).get(th)
+            o = rob[method][th]
+            cells.append(f"{o}" if c is None else
+                         f"{o} (paper {PAPER['robustness'][method][th]}: {c['verdict']}, p = {c['p_value']:.2g})")
         rows.append(cells)
     return rows
 
 
-def _robustness_section(rob):
-    rows = _count_rows(rob, ("analytic", "newton", "newton_delta_1e-8", "newton_delta_1e-10", "fast", "accurate"))
+def _robustness_section(rob, verdict):
+    rows = _count_rows(rob, ("analytic", "newton", "newton_delta_1e-8", "newton_delta_1e-10", "fast", "accurate"),
+                       verdict["counts"])
     inc = rob["by_distribution"]["increasing"]
     rows_inc = [[m] + [str(inc[m][th]) for th in THRESHOLDS]
                 for m in ("analytic", "newton", "newton_delta_1e-8", "fast", "accurate")]
     acc = rob["accurate"]
-    attainable = all(acc[t] <= PAPER["robustness"]["analytic"][t]
-                     or count_verdict(acc[t], rob["samples"], PAPER["robustness"]["analytic"][t]).verdict != "differs"
-                     for t in ("1e-16", "1e-15", "1e-14"))
+    attainable = verdict["analytic_attainable"]
     text = [
         "## 2. Robustness (Eq. 26)",
         "",
         f"{rob['samples']} random cases ({rob['distribution']} inputs), t0 ~ U(0, 1); counts of "
-        f"eps = |t - t0| above each threshold. Verdict rule: {_RULE}.",
+        f"eps = |t - t0| above each threshold. Verdict rule: {COUNT_RULE}.",
         "",
         _table(["method"] + [f"> {t}" for t in THRESHOLDS], rows),
         "",
@@ -219,14 +137,14 @@ def _robustness_section(rob):
            "section 3 tests what could explain them." if not attainable else
            "The exact inverse stays within the paper's analytic counts here."),
     ]
-    return "\n".join(text), attainable
+    return "\n".join(text)
 
 
-def _hypothesis_rows(hyps):
-    rows, verdicts = [], []
+def _hypothesis_rows(hyps, statuses):
+    rows = []
     for h in hyps:
         a, n, n8, res = h["analytic"], h["newton"], h["newton_delta_1e-8"], h["newton_residual_stop"]
-        ana, newt, n8_status, res_status = hypothesis_verdict(h)
+        ana, newt, n8_status, res_status = statuses[h["hypothesis"]]
         rows.append([h["hypothesis"], str(h["flat_segments"]),
                      f"{a['1e-16']} / {a['1e-15']} / {a['1e-14']}",
                      f"{n['1e-9']} / {n['1e-8']} / {n['1e-7']}",
@@ -234,9 +152,7 @@ def _hypothesis_rows(hyps):
                      f"{res['1e-9']} / {res['1e-8']} / {res['1e-7']}",
                      f"analytic: {ana}; Newton: {newt} (delta 1e-8: {n8_status})"
                      + (f"; residual stop: {res_status}" if res_status == "explained" else "")])
-        verdicts.append((h["hypothesis"], ana == "explained", newt == "explained", n8_status == "explained",
-                         ana == count_test.TOO_FEW, newt == count_test.TOO_FEW))
-    return rows, verdicts
+    return rows
 
 
 _HYP_HEADER = ["hypothesis", "x1 == x2", "analytic", "Newton", "Newton delta 1e-8", "residual stop",
@@ -261,13 +177,11 @@ def _tail_line(hyps):
                 f"{h['newton_tail']['flat_tangent_at_t0']}" for h in hyps) + ".")
 
 
-def _hypotheses_section(hyps):
-    rows, verdicts = _hypothesis_rows(hyps)
-    explains_newton = [v[0] for v in verdicts if v[2] and v[3]]
-    explains_analytic = [v[0] for v in verdicts if v[1]]
-    # (analytic, Newton): every hypothesis too few to decide
-    too_few = (all(v[4] for v in verdicts), all(v[5] for v in verdicts))
-    ranking = ranked_hypotheses(hyps, "newton")
+def _hypotheses_section(hyps, verdict):
+    rows = _hypothesis_rows(hyps, verdict["rows"])
+    explains_newton, explains_analytic = verdict["explains_newton"], verdict["explains_analytic"]
+    too_few = (verdict["too_few_analytic"], verdict["too_few_newton"])
+    ranking = verdict["ranking_newton"]
     text = [
         "## 3. Why the counts differ: hypotheses and verdicts",
         "",
@@ -289,10 +203,10 @@ def _hypotheses_section(hyps):
         "(higher is closer): " + "; ".join(f"{name} ({score:.1f})" for score, name in ranking) + ".",
         _tail_line(hyps),
     ]
-    return "\n".join(text), explains_newton, explains_analytic, too_few
+    return "\n".join(text)
 
 
-def _split_section(splits, rel):
+def _split_section(splits, over, rel):
     out = ["## 4. Beyond the paper: eps split into forward rounding and solver error", "",
            "t* is the exact inverse (mpmath, `pchip.reference`) of the double y = PCHIP(t0). "
            "|t* - t0| is the forward rounding of y, the same for every solver; |t - t*| in ulps of t* is "
@@ -316,36 +230,27 @@ def _split_section(splits, rel):
                 f"{p['near_quadratic']:.2f} %, t* within 0.01 of an end {p['t_near_end']:.1f} %.)", ""]
     out += [f"![ulp distribution]({rel('study_ulp_histogram.png')})", "",
             f"![error against conditioning]({rel('study_error_vs_conditioning.png')})", "",
-            _where_they_fail(splits),
+            _where_they_fail(splits, over),
             "The project's `accurate` method returns the correctly rounded root, proven on every call "
             "(see the README, 'Beyond the paper')."]
     return "\n".join(out)
 
 
-#: A trait is over-represented in the worst 1 % when its share there is at
-#: least this many times its share in the whole sample.
-ENRICHMENT = 2.0
-
-_TRAITS = (("flat_end_tangent", "a flat end tangent"), ("near_quadratic", "a near-quadratic cubic"),
-           ("t_near_end", "t* within 0.01 of an end"))
-
-
-def _where_they_fail(splits):
-    """Which traits the paper's solvers' worst 1 % over-represents, by the rule above."""
+def _where_they_fail(splits, over):
+    """Which traits the paper's solvers' worst 1 % over-represents (the verdicts' rule)."""
+    labels = dict(TRAITS)
     parts = []
     for d, s in splits.items():
         pop = s["population"]
         for m in ("analytic", "newton"):
             worst = s["methods"][m]["worst_1pct"]
-            over = [f"{label} ({worst[key]:.0f} % of them, {pop[key]:.1f} % of all cases)"
-                    for key, label in _TRAITS
-                    if worst[key] >= ENRICHMENT * pop[key] and worst[key] > 0]
-            parts.append(f"{m} on {d} inputs: " + ("; ".join(over) if over else "no trait over-represented"))
+            traits = [f"{labels[key]} ({worst[key]:.0f} % of them, {pop[key]:.1f} % of all cases)" for key in over[d][m]]
+            parts.append(f"{m} on {d} inputs: " + ("; ".join(traits) if traits else "no trait over-represented"))
     return ("Where the paper's solvers fail: the traits their worst 1 % has at least "
             f"{ENRICHMENT:g} times as often as the whole sample -- " + ". ".join(parts) + ".")
 
 
-def _timing_section(t):
+def _timing_section(t, verdict):
     rows = [["paper's C++ listing, compiled (" + t["compiler"] + ")", _fmt(t["newton_ns_per_call"], 1),
              _fmt(t["analytic_ns_per_call"], 1), _fmt(t["analytic_over_newton"], 2),
              f"{PAPER['analytic_over_newton']:g}"]]
@@ -358,7 +263,8 @@ def _timing_section(t):
         b_rows.append([name, _fmt(t["numpy_batched_ns_per_call"][name], 1),
                        _fmt(t["jax_batched_ns_per_call"][name], 1), _fmt(js[name], 1)])
     ratio, paper = t["analytic_over_newton"], PAPER["analytic_over_newton"]
-    verdict = ("reproduces" if timing_agrees(ratio) else
+    agrees = verdict["configurations"] or {}
+    verdict = ("reproduces" if verdict["agrees"] else
                f"does not reproduce: the compiled analytic method is {ratio:.2f}x the time of Newton here, "
                f"not {paper:g}x")
     rule = f"{paper:g} ± {TIMING_TOLERANCE:g}"
@@ -381,10 +287,10 @@ def _timing_section(t):
             c_rows.append([c["name"], f"`{c['flags']}`", c["floating_point"]["unit"],
                            _fmt(c["newton_ns_per_call"], 1), _fmt(c["analytic_ns_per_call"], 1),
                            _fmt(c["analytic_over_newton"], 2),
-                           "yes" if timing_agrees(c["analytic_over_newton"]) else "no",
+                           "yes" if agrees[c["name"]] else "no",
                            f"{d['newton']:.1e} / {d['analytic']:.1e}"])
         built = [c for c in configurations if "missing" not in c]
-        hits = [c for c in built if timing_agrees(c["analytic_over_newton"])]
+        hits = [c for c in built if agrees[c["name"]]]
         missing = [c for c in configurations if "missing" in c]
         if not built:
             c_verdict = f"no configuration could be built here, so none is known to give {rule}"
@@ -475,20 +381,18 @@ def _floor_line(floor, rows, by_keys):
             "correctly rounded there however exact it is, while `accurate` takes the keys.")
 
 
-def _solver_findings(rows, by_keys=None):
-    """Sentences read off the rows (no number in them is typed in)."""
+def _solver_findings(rows, verdict, by_keys=None):
+    """Sentences read off the rows and their verdicts (no number in them is typed in)."""
     sets = list(rows)
     names = [n for n in rows[sets[0]] if not n.startswith("floor")]
     floor = next(n for n in rows[sets[0]] if n.startswith("floor"))
     total = sum(rows[s][names[0]]["cases"] for s in sets)
-    always = [n for n in names if all(rows[s][n]["correctly_rounded_pct"] == 100.0 for s in sets)]
-    within = [n for n in names if n not in always
-              and all(rows[s][n]["within_1_ulp_pct"] == 100.0 for s in sets)]
+    always, within = verdict["correctly_rounded_always"], verdict["within_1_ulp_always"]
     failing = [f"`{n}`: " + ", ".join(f"{rows[s][n][k]} {what} in {s}" for s in sets
                                       for k, what in (("no_root_or_nan", "no root or NaN"),
                                                       ("outside_unit_interval", "outside [0, 1]"))
                                       if rows[s][n][k])
-               for n in names if any(rows[s][n]["failures_pct"] for s in sets)]
+               for n, _ in verdict["failing"]]
     browsers = [n for n in names if "eps 1e-7" in n]
     lines = [
         f"- Correctly rounded in all {total} cases: " + (", ".join(f"`{n}`" for n in always) if always else "no solver") + ".",
@@ -508,7 +412,7 @@ def _solver_findings(rows, by_keys=None):
     return "\n".join(lines)
 
 
-def _solvers_section(study, rel):
+def _solvers_section(study, verdict, rel):
     rows = study["portable"]
     tables = [f"**{s} inputs** ({next(iter(r.values()))['cases']} cases):\n\n" + solver_table(r)
               for s, r in rows.items()]
@@ -533,25 +437,14 @@ def _solvers_section(study, rel):
         "inversion, are in [machine.md](machine.md).",
         "\n\n".join(tables),
         f"![The solvers in use]({rel('study_solvers.png')})",
-        "**Reading.**\n\n" + _solver_findings(rows, study.get("floor_by_keys")),
+        "**Reading.**\n\n" + _solver_findings(rows, verdict, study.get("floor_by_keys")),
     ])
 
 
-def failing_solvers(rows):
-    """[(solver, "x % of set, ..."), ...]: every solver that fails (no root, NaN, t outside [0, 1])
-    in some set, with its failure shares; ``rows``: {set: {solver: row}}."""
-    sets = list(rows)
-    names = [n for n in rows[sets[0]] if not n.startswith("floor")]
-    return [(n, ", ".join(f"{rows[s][n]['failures_pct']:.2f} % of {s}" for s in sets if rows[s][n]["failures_pct"]))
-            for n in names if any(rows[s][n]["failures_pct"] for s in sets)]
-
-
-def _solvers_machine_section(entry):
-    if entry is None:
-        return "## The solvers in use\n\nNot measured in this run."
+def _solvers_machine_section(entry, verdict):
     tables = [f"**{s} inputs** ({next(iter(r.values()))['cases']} cases):\n\n" + solver_table(r)
               for s, r in entry["rows"].items()]
-    failing = failing_solvers(entry["rows"])
+    failing = verdict["failing"]
     tables.insert(0, "Failing on this machine (no root, NaN or t outside [0, 1]): "
                   + ("; ".join(f"`{n}` ({shares})" for n, shares in failing) if failing else "none") + ".")
     t = entry["timing"]
@@ -568,9 +461,9 @@ def _solvers_machine_section(entry):
     ])
 
 
-def _zoom_section(zoom):
+def _zoom_section(zoom, verdict):
     rows = [[tn, ends, crit, _fmt(b, 3) if b is not None else "> 12"] for tn, ends, crit, b in zoom]
-    hits, closest = fig4_answer(zoom)
+    hits, closest = verdict["hits"], verdict["closest"]
     base = PAPER["fig4_base"]
     answer = ("Yes: " + "; ".join(f"{a}, {b} ends, {c}" for a, b, c, _ in hits)) if hits else (
         f"No natural definition we tried gives {base:g}. The closest is {closest[3]:.3f} "
@@ -580,7 +473,7 @@ def _zoom_section(zoom):
         "",
         f"The paper says {base:g} was the largest base with three decimals for which the regular cubic Hermite "
         "through six breakpoints b^x did not cause a singularity. We computed, by bisection on b in steps "
-        "of 0.001 (`pchip.study.figures.zoom_thresholds`), the largest safe base under each combination of a "
+        "of 0.001 (`pchip.study.artefacts.fig4_base`), the largest safe base under each combination of a "
         "tangent rule, an end condition and a meaning of 'singularity':",
         "",
         _table(["tangents", "end condition", "singularity means", "largest safe base"], rows),
@@ -589,34 +482,39 @@ def _zoom_section(zoom):
     ])
 
 
-def render(data, zoom, figures_dir, results_dir):
-    """REPORT.md (portable: nothing in it depends on the machine) as Markdown."""
+#: The report's words for each unexplained finding of :func:`pchip.study.verdicts.portable`.
+_UNEXPLAINED = {
+    "analytic robustness counts": "the analytic robustness counts "
+                                  f"({_paper_counts('analytic', ('1e-16', '1e-15', '1e-14'))} above 1e-16 / 1e-15 / 1e-14)",
+    "Newton robustness counts": "Newton's robustness counts",
+    "Fig. 4 base": f"the base {PAPER['fig4_base']:g} of Fig. 4 (section 6)",
+}
+
+
+def render(results, verdict, figures_dir, results_dir):
+    """REPORT.md (portable: nothing in it depends on the machine) as Markdown, from the stored
+    ``results`` and their portable ``verdict`` (:func:`pchip.study.verdicts.portable`)."""
     def rel(name):
         return os.path.relpath(os.path.join(figures_dir, name), results_dir)
 
-    roots_text, roots_ok = _root_section(data["root_selection"])
-    rob_text, attainable = _robustness_section(data["robustness"])
-    hyp_text, explains_newton, explains_analytic, too_few = _hypotheses_section(data["hypotheses"])
-    hits, _ = fig4_answer(zoom)
-    undecided = f"{count_test.TOO_FEW} (n = {data['robustness']['samples']}; the full scale decides)"
-    unexplained = []
-    if not explains_analytic and not too_few[0]:
-        unexplained.append("the analytic robustness counts "
-                           f"({_paper_counts('analytic', ('1e-16', '1e-15', '1e-14'))} above 1e-16 / 1e-15 / 1e-14)")
-    if not explains_newton and not too_few[1]:
-        unexplained.append("Newton's robustness counts")
-    if not hits:
-        unexplained.append(f"the base {PAPER['fig4_base']:g} of Fig. 4 (section 6)")
+    hyps = verdict["hypotheses"]
+    explains_newton, explains_analytic = hyps["explains_newton"], hyps["explains_analytic"]
+    too_few = (hyps["too_few_analytic"], hyps["too_few_newton"])
+    attainable = verdict["robustness"]["analytic_attainable"]
+    solvers = verdict["solvers_in_use"]
+    undecided = f"{count_test.TOO_FEW} (n = {results['robustness']['samples']}; the full scale decides)"
+    unexplained = [_UNEXPLAINED[u] for u in verdict["unexplained"]]
     figs = "\n".join(f"| Fig. {k} | ![fig{k}]({rel(f'fig{k}.png')}) |" for k in range(1, 7))
     return "\n\n".join([
         "# Reproduction report: Fridenfalk (2014), Section III and Figures 1-6",
-        f"Generated by `python -m pchip reproduce` ({data['scale']} scale, seed {data['seed']}). "
-        "Every number below comes from `results/section3.json` of that run and is the same on every machine "
-        "(the paper's transcendental functions correctly rounded, inputs fixed by the seed); the verdict "
-        "rules are stated in each section. The rows that measure a machine (its own libm and SIMD, x87, "
-        "float32) and the timing are in [machine.md](machine.md).",
+        f"Generated by `python -m pchip reproduce` ({results['scale']} scale, seed {results['seed']}). "
+        "Every number below comes from that run's portable results, one JSON file per artefact in `results/` "
+        "(`root_selection`, `robustness`, `hypotheses`, `error_split`, `fig4_base`, `solvers_in_use`), and is "
+        "the same on every machine (the paper's transcendental functions correctly rounded, inputs fixed by the "
+        "seed); the verdict rules are stated in each section. The rows that measure a machine (its own libm and "
+        "SIMD, x87, float32) and the timing are in [machine.md](machine.md).",
         "## Summary\n\n" + "\n".join([
-            f"- Root selection: {'reproduces' if roots_ok else 'differs'} (section 1).",
+            f"- Root selection: {'reproduces' if verdict['root_selection']['reproduces'] else 'differs'} (section 1).",
             "- Robustness, Newton: " + ("explained by " + ", ".join(explains_newton) if explains_newton
                                          else undecided if too_few[1] else "not reproduced") + " (sections 2-3).",
             "- Robustness, analytic: " + ("explained by " + ", ".join(explains_analytic) if explains_analytic
@@ -626,29 +524,24 @@ def render(data, zoom, figures_dir, results_dir):
                                                                if not attainable else "")) + " (sections 2-3).",
             "- Timing ratio: measured per machine ([machine.md](machine.md)).",
             "- The solvers in use (section 8): correctly rounded in every case: "
-            + (", ".join(n for n in data["solvers_in_use"]["portable"]["random"]
-                         if not n.startswith("floor") and all(
-                             r[n]["correctly_rounded_pct"] == 100.0 for r in data["solvers_in_use"]["portable"].values()))
-               or "none") + "; returning no root or a root outside [0, 1]: "
-            + ("; ".join(f"{n} ({shares} cases)" for n, shares in failing_solvers(data["solvers_in_use"]["portable"]))
-               or "none") + "; the LAPACK rows (machine rows) in [machine.md](machine.md)."
-            if "solvers_in_use" in data else "- The solvers in use: not measured in this run.",
+            + (", ".join(solvers["correctly_rounded_always"]) or "none") + "; returning no root or a root outside "
+            "[0, 1]: " + ("; ".join(f"{n} ({shares} cases)" for n, shares in solvers["failing"]) or "none")
+            + "; the LAPACK rows (machine rows) in [machine.md](machine.md).",
             "- Figures 1-6: reconstructed from the captions; each caption's claim is tested on the plotted data "
             "(`tests/test_figures.py`).",
             "- Unexplained: " + ("; ".join(unexplained) if unexplained else "nothing") + ".",
         ]),
-        roots_text,
-        rob_text,
-        hyp_text,
-        _split_section(data["error_split"], rel),
+        _root_section(results["root_selection"], verdict["root_selection"]),
+        _robustness_section(results["robustness"], verdict["robustness"]),
+        _hypotheses_section(results["hypotheses"], hyps),
+        _split_section(results["error_split"], verdict["error_split"], rel),
         "## 5. Timing\n\nTimes are a property of the machine that runs them: the compiled listing's "
         "and JAX's timings, with the verdict on the paper's ratio, are in [machine.md](machine.md), and so is "
         "the listing timed under other compiler configurations (-O0 to -O3, -ffast-math, 32-bit x87 and "
         "SSE2 builds) with the verdict on which of them, if any, gives the paper's 2.0 +- 0.3.",
-        _zoom_section(zoom),
+        _zoom_section(results["fig4_base"], verdict["fig4_base"]),
         "## 7. The figures\n\n| | |\n|---|---|\n" + figs,
-        _solvers_section(data["solvers_in_use"], rel) if "solvers_in_use" in data else
-        "## 8. How the inverse solvers in use today fare\n\nNot measured in this run.",
+        _solvers_section(results["solvers_in_use"], solvers, rel),
     ]) + "\n"
 
 
@@ -657,11 +550,12 @@ def _platform_table(p):
     return _table(["", "this machine"], rows)
 
 
-def render_machine(machine, times, portable):
-    """machine.md: this machine's rows beside the portable ones, and its timing."""
+def render_machine(results, verdict):
+    """machine.md: this machine's rows beside the portable ones, and its timing, from the stored
+    ``results`` and their machine ``verdict`` (:func:`pchip.study.verdicts.machine`)."""
+    machine, times, portable = results["machine"], results["timing"], results
     pl = machine["platform_libm"]
-    rows, _ = _root_rows(pl["root_selection"])
-    cr_rows, _ = _root_rows(portable["root_selection"])
+    rows = _root_rows(pl["root_selection"], verdict["root_selection"])
     diff = []
     for d in ("unordered", "increasing"):
         a, b = pl["root_selection"][d]["counts"], portable["root_selection"][d]["counts"]
@@ -669,12 +563,13 @@ def render_machine(machine, times, portable):
         ra, rb = pl["robustness"][d]["analytic"], portable["robustness"]["by_distribution"][d]["analytic"]
         diff.append([d, str(moved), _triple([ra[t] for t in ("1e-16", "1e-15", "1e-14")]),
                      _triple([rb[t] for t in ("1e-16", "1e-15", "1e-14")])])
-    hyp_rows, verdicts = _hypothesis_rows(machine["hypotheses"])
-    explains = [v[0] for v in verdicts if v[1] or (v[2] and v[3])]
+    hyp_rows = _hypothesis_rows(machine["hypotheses"], verdict["hypotheses"]["rows"])
+    explains = verdict["hypotheses"]["explains_either"]
     return "\n\n".join([
         "# This machine's numbers",
-        f"Generated by `python -m pchip reproduce` ({machine['scale']} scale, seed {machine['seed']}) from "
-        "`results/machine.json` and `results/timing.json`. These rows measure the platform, so they differ "
+        f"Generated by `python -m pchip reproduce` ({results['scale']} scale, seed {results['seed']}) from "
+        "`results/machine.json`, `results/timing.json` and `results/solvers_in_use_machine.json`. "
+        "These rows measure the platform, so they differ "
         "from machine to machine; the portable numbers are in [REPORT.md](REPORT.md).",
         "## The platform\n\n" + _platform_table(machine["platform"]),
         "## The analytic method with this machine's libm and SIMD\n\n"
@@ -693,8 +588,8 @@ def render_machine(machine, times, portable):
         "- x87 long double results depend on the CPU and its C library, not just on the code and the seed: "
         "NumPy's long double pow, atan2, cos and sin run on the C library's x87 routines, and float32 on "
         "NumPy's own float32 code, both chosen per platform.",
-        _timing_section(times),
-        _solvers_machine_section(times.get("solvers_in_use")),
+        _timing_section(times, verdict["timing"]),
+        _solvers_machine_section(results["solvers_in_use_machine"], verdict["solvers_in_use"]),
     ]) + "\n"
 
 
@@ -703,23 +598,20 @@ def _pct_pair(u):
     return f"{u['within_1_ulp']:.1f} % ({u['correctly_rounded']:.1f} %)"
 
 
-def readme_summary(data):
-    """The short results list for the README (between its results markers), portable numbers only."""
+def readme_summary(data, verdict):
+    """The short results list for the README (between its results markers), portable numbers only,
+    from the stored results and their portable ``verdict``."""
     rs, rob = data["root_selection"], data["robustness"]
     hyps = {h["hypothesis"]: h for h in data["hypotheses"]}
     q = hyps.get("15-bit rand()/(RAND_MAX+1) inputs")
     split = data["error_split"]["unordered"]["methods"]
-    roots_ok = all(roots_agree(rs[d], PAPER["root_selection"][d]) for d in ("unordered", "increasing"))
+    roots_ok = verdict["root_selection"]["reproduces"]
     n = rob["samples"]
-    newton_status = _group_status([count_verdict(rob["newton"][t], n, PAPER["robustness"]["newton"][t])
-                                   for t in COUNTS["newton"]])
-    analytic_status = _group_status([count_verdict(rob["analytic"][t], n, PAPER["robustness"]["analytic"][t])
-                                     for t in COUNTS["analytic"]])
-    verdicts = {h["hypothesis"]: hypothesis_verdict(h) for h in data["hypotheses"]}
-    explains_analytic = [name for name, v in verdicts.items() if v[0] == "explained"]
-    explains_newton = [name for name, v in verdicts.items() if v[1] == "explained" and v[2] == "explained"]
-    best = ranked_hypotheses(data["hypotheses"], "newton")[0][1]
-    hits, closest = fig4_answer(data["fig4_base"])
+    newton_status, analytic_status = verdict["robustness"]["newton"], verdict["robustness"]["analytic"]
+    explains_analytic = verdict["hypotheses"]["explains_analytic"]
+    explains_newton = verdict["hypotheses"]["explains_newton"]
+    best = verdict["hypotheses"]["ranking_newton"][0][1]
+    hits, closest = verdict["fig4_base"]["hits"], verdict["fig4_base"]["closest"]
     tail = q["newton_tail"] if q else None
     lines = [
         f"* **Root selection {'reproduces' if roots_ok else 'differs'}** ({rs['unordered']['samples']} cases each): "
@@ -770,8 +662,7 @@ def readme_summary(data):
         "* **Timing** is a property of the machine: the verdict on the paper's ratio, for the machine that "
         "made these results, is in `results/machine.md`.",
     ]
-    if "solvers_in_use" in data:
-        lines.append(_solvers_readme_line(data["solvers_in_use"]))
+    lines.append(_solvers_readme_line(data["solvers_in_use"], verdict["solvers_in_use"]))
     return "\n".join(lines)
 
 
@@ -781,12 +672,10 @@ def _and(items):
     return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
-def _solvers_readme_line(study):
+def _solvers_readme_line(study, verdict):
     rows = study["portable"]
     sets = list(rows)
-    names = [n for n in rows[sets[0]] if not n.startswith("floor")]
-    exact = [n for n in names if all(rows[s][n]["correctly_rounded_pct"] == 100.0 for s in sets)]
-    failing = failing_solvers(rows)
+    exact, failing = verdict["correctly_rounded_always"], verdict["failing"]
     browser = rows["random"]["Chromium gfx::CubicBezier, eps 1e-7"]
     return (f"* **The solvers in use** ({study['cases_per_set']} cases in each of {len(sets)} sets, report section 8): "
             "correctly rounded in every case: " + (", ".join(f"`{n}`" for n in exact) or "none") + "; Chromium's "

@@ -2,15 +2,15 @@
 
 Every portable number must come out exactly and every figure within
 :data:`pchip.study.compare.IMAGE_TOLERANCE`; the machine files are listed,
-not compared; README's generated block must agree with the committed
-results.  Any difference or missing file makes the check fail.
+not compared; the portable verdicts (:mod:`pchip.study.verdicts`) of both
+runs must agree, and README's generated block with the committed results.
+Any difference or missing file makes the check fail.
 """
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
-from . import compare, paths, report, reproduce
+from . import artefacts, compare, paths, report, reproduce, verdicts
 
 __all__ = ["FAILING", "check", "render_table"]
 
@@ -25,20 +25,31 @@ def _files(root):
 
 
 def _readme_row(committed):
-    readme, results = paths.readme(committed), paths.results(committed) / "section3.json"
-    missing = [str(p) for p in (readme, results) if not p.is_file()]
-    if missing:
-        return ("README.md", "summary", "MISSING", ", ".join(missing))
+    readme = paths.readme(committed)
+    if not readme.is_file():
+        return ("README.md", "summary", "MISSING", str(readme))
     try:
         text = readme.read_text()
         report.replace_block(text, "results", "", source=readme)          # the markers first
-        data = json.loads(results.read_text())
-        expected = report.replace_block(text, "results", report.readme_summary(data), source=readme)
-    except (ValueError, UnicodeDecodeError, KeyError, TypeError) as exc:
+        results = artefacts.load_all(paths.results(committed))
+        expected = report.replace_block(text, "results", report.readme_summary(results, verdicts.portable(results)),
+                                        source=readme)
+    except (OSError, ValueError, UnicodeDecodeError, KeyError, TypeError) as exc:
         return ("README.md", "summary", "DIFFERS", f"cannot render its block: {str(exc).splitlines()[0]}")
     return ("README.md", "summary", "same" if expected == text else "DIFFERS",
             "" if expected == text else "its generated block is not the committed results' "
                                         "(`make readme` renders it from a full run)")
+
+
+def _verdict_row(committed, fresh):
+    """The portable verdicts (:mod:`pchip.study.verdicts`) of both runs, compared."""
+    try:
+        ours, theirs = (verdicts.portable(artefacts.load_all(paths.results(root))) for root in (committed, fresh))
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        return ("verdicts", "verdicts", "DIFFERS", f"cannot compute them: {str(exc).splitlines()[0]}")
+    changed = [key for key in ours if ours[key] != theirs.get(key)]
+    return ("verdicts", "verdicts", "same" if not changed else "DIFFERS",
+            "" if not changed else "changed: " + ", ".join(changed))
 
 
 def check(committed=None, fresh=None, regenerate=True, progress=True):
@@ -52,7 +63,7 @@ def check(committed=None, fresh=None, regenerate=True, progress=True):
     names = sorted(_files(committed) | _files(fresh))
     if not names:
         raise FileNotFoundError(f"no results or figures under {committed} or {fresh}")
-    return compare.compare_trees(committed, fresh, names) + [_readme_row(committed)]
+    return compare.compare_trees(committed, fresh, names) + [_verdict_row(committed, fresh), _readme_row(committed)]
 
 
 def render_table(rows):

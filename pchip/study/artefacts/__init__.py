@@ -1,0 +1,58 @@
+"""The study's artefacts: one module per result, each with a ``compute()`` and nothing else.
+
+Each module declares ``NAME``, ``PORTABLE`` (the same bits on every machine,
+or a measurement of this one), ``INPUTS`` and ``OUTPUTS`` (files under
+``results/``), and ``compute(scale, results_dir, progress=False)``, which
+writes exactly its outputs and returns their paths.  Figures and text are
+rendered from these files alone (:mod:`pchip.study.render`); every verdict
+is computed from them once (:mod:`pchip.study.verdicts`).
+
+==================  ========  ===============================================
+artefact            portable  what
+==================  ========  ===============================================
+root_selection      yes       which of Poly3's roots answers (Section III)
+robustness          yes       Eq. (26)'s counts above each threshold
+hypotheses          yes       the counts under each float64 hypothesis
+error_split         yes       eps split into forward rounding and solver error
+fig4_base           yes       the readings of Fig. 4's base
+solvers_in_use      yes       the solvers browsers and Blender use (+ LAPACK rows)
+machine             no        this machine's libm, x87 and float32 rows
+timing              no        the compiled listing, JAX and NumPy timings
+==================  ========  ===============================================
+"""
+from __future__ import annotations
+
+from . import error_split, fig4_base, hypotheses, machine, robustness, root_selection, solvers_in_use, timing
+from ._store import load, load_arrays
+
+__all__ = ["ARTEFACTS", "artefact", "load", "load_arrays", "load_all", "MACHINE_FILES"]
+
+#: Every artefact module by name, in the order ``reproduce`` computes them.
+ARTEFACTS = {m.NAME: m for m in (root_selection, robustness, hypotheses, error_split, fig4_base, solvers_in_use,
+                                 machine, timing)}
+
+#: The stored files that measure the machine (listed by ``verify``, not compared).
+MACHINE_FILES = tuple(f"results/{name}" for m in ARTEFACTS.values() if not m.PORTABLE for name in m.OUTPUTS) \
+    + (f"results/{solvers_in_use.MACHINE_NAME}.json",)
+
+
+def artefact(name):
+    """The artefact module called ``name``; ValueError listing the names otherwise."""
+    if name not in ARTEFACTS:
+        raise ValueError(f"unknown artefact {name!r}: choose one of {', '.join(ARTEFACTS)}")
+    return ARTEFACTS[name]
+
+
+def load_all(results_dir):
+    """{name: stored data} of every JSON artefact in ``results_dir`` (the machine's solver rows
+    under ``solvers_in_use_machine``), and ``"scale"`` and ``"seed"`` of the run."""
+    out, scales = {}, set()
+    for name in list(ARTEFACTS) + [solvers_in_use.MACHINE_NAME]:
+        record = load(results_dir, name)
+        out[name] = record["data"]
+        scales.add((record["scale"], record["seed"]))
+    if len(scales) != 1:
+        raise ValueError(f"{results_dir} mixes the results of runs at different scales or seeds: "
+                         f"{sorted(scales)}; rerun `python -m pchip reproduce`")
+    out["scale"], out["seed"] = scales.pop()
+    return out

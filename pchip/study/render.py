@@ -1,0 +1,187 @@
+"""``python -m pchip render``: every figure and text of the study from the stored results, no experiment rerun.
+
+Rendering is a table of steps (:data:`STEPS`), each naming the stored files
+it reads and the files it writes, as ``reproduce``'s computing steps do:
+
+* Figures 1-6 and the camera's figures draw the library's curves (their
+  inputs are the paper's equations and ``pchip/examples``);
+* the study's figures read ``error_split.npz`` and ``solvers_in_use.json``;
+* REPORT.md and machine.md read every JSON artefact, with their verdicts
+  computed once (:mod:`pchip.study.verdicts`);
+* README's generated block reads the portable artefacts (full scale only).
+
+The steps run in parallel processes (one per core) into a staging folder and
+are published all or nothing, with ``reproduce``'s rule for figures: one
+within :data:`pchip.study.compare.IMAGE_TOLERANCE` of the existing file keeps
+the existing file.  Rendered from committed results, the output equals what is
+committed (text byte for byte, figures within the tolerance):
+``tests/test_render.py`` checks it.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+from . import artefacts, paths, publish, verdicts
+from .publish import publish_tree, write_text
+
+__all__ = ["Step", "STEPS", "CAMERA_EXAMPLES", "render", "render_text", "render_readme", "run_steps"]
+
+
+@dataclass(frozen=True)
+class Step:
+    """One step of a run: its name, the files it reads and writes (relative to OUT), and what it does.
+
+    ``run(source, target)`` reads ``source``/results and writes under ``target``; it returns the paths.
+    """
+    name: str
+    inputs: tuple
+    outputs: tuple
+    run: object
+
+
+#: The camera examples drawn (pchip/examples/<name>.json -> figures/camera_<name>.png/.pdf), at their fps.
+CAMERA_EXAMPLES = {"flythrough": 24, "zoom_1e-16_to_1e26": 12}
+
+
+def _both(stem):
+    return (f"figures/{stem}.png", f"figures/{stem}.pdf")
+
+
+def _paper_figures(source, target):
+    from . import figures
+    return figures.write_all(paths.figures(target))
+
+
+def _camera_figures(source, target):
+    from .. import camera
+    from . import camera_figures, figures
+    written, out = [], paths.figures(target)
+    for name, fps in CAMERA_EXAMPLES.items():
+        path = camera.CameraPath(camera.example_keyframes(name))
+        written += figures.save(camera_figures.plot(path, fps), out / f"camera_{name}")
+    zoom = camera.CameraPath(camera.example_keyframes("zoom_1e-16_to_1e26"))
+    written.append(camera_figures.animate(zoom, 12, out / "camera_zoom.gif"))
+    return written
+
+
+def _split_figures(source, target):
+    from . import figures
+    splits = artefacts.error_split.splits(paths.results(source))
+    out = paths.figures(target)
+    return (figures.save(figures.ulp_histogram(splits), out / "study_ulp_histogram")
+            + figures.save(figures.error_vs_conditioning(splits), out / "study_error_vs_conditioning"))
+
+
+def _solvers_figure(source, target):
+    from . import figures
+    study = artefacts.load(paths.results(source), "solvers_in_use")["data"]
+    return figures.save(figures.solvers_in_use(study["portable"]), paths.figures(target) / "study_solvers")
+
+
+def render_text(source, target):
+    """REPORT.md and machine.md in ``target``/results from the artefacts in ``source``/results."""
+    from . import report
+    results = _load_all(paths.results(source))
+    try:
+        text = report.render(results, verdicts.portable(results), paths.figures(target), paths.results(target))
+        machine_text = report.render_machine(results, verdicts.machine(results))
+    except (KeyError, TypeError, IndexError, ValueError) as exc:
+        raise ValueError(f"{paths.results(source)} does not hold the results of `python -m pchip reproduce` "
+                         f"(missing or malformed: {exc}); rerun it") from None
+    written = [paths.results(target) / "REPORT.md", paths.results(target) / "machine.md"]
+    written[0].parent.mkdir(parents=True, exist_ok=True)
+    with publish.all_or_nothing(written) as (report_tmp, machine_tmp):   # both or neither
+        report_tmp.write_text(text, encoding="utf-8")
+        machine_tmp.write_text(machine_text, encoding="utf-8")
+    return written
+
+
+_JSON = tuple(f"results/{name}.json" for name in list(artefacts.ARTEFACTS) + [artefacts.solvers_in_use.MACHINE_NAME])
+
+#: Every rendering step, with what it reads and writes.
+STEPS = (
+    Step("figures 1-6", (), tuple(f for k in range(1, 7) for f in _both(f"fig{k}")), _paper_figures),
+    Step("camera figures", tuple(f"pchip/examples/{name}.json" for name in CAMERA_EXAMPLES),
+         tuple(f for name in CAMERA_EXAMPLES for f in _both(f"camera_{name}")) + ("figures/camera_zoom.gif",),
+         _camera_figures),
+    Step("error-split figures", ("results/error_split.json", "results/error_split.npz"),
+         _both("study_ulp_histogram") + _both("study_error_vs_conditioning"), _split_figures),
+    Step("solvers figure", ("results/solvers_in_use.json",), _both("study_solvers"), _solvers_figure),
+    Step("report", _JSON, ("results/REPORT.md", "results/machine.md"), render_text),
+)
+
+
+def _load_all(results_dir):
+    try:
+        return artefacts.load_all(results_dir)
+    except (KeyError, TypeError) as exc:
+        raise ValueError(f"{results_dir} holds malformed results ({exc}): rerun `python -m pchip reproduce`") from None
+
+
+def _run_step(index, source, target):
+    return [str(p) for p in STEPS[index].run(Path(source), Path(target))]
+
+
+def run_steps(steps, source, target, parallel=True):
+    """Run ``steps`` (of :data:`STEPS`), reading ``source`` and writing under ``target``; the paths written."""
+    indices = [STEPS.index(s) for s in steps]
+    for folder in (paths.results(target), paths.figures(target)):
+        folder.mkdir(parents=True, exist_ok=True)
+    workers = min(len(indices), os.cpu_count() or 1)
+    if not parallel or workers < 2:
+        return [Path(p) for i in indices for p in _run_step(i, source, target)]
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = [pool.submit(_run_step, i, str(source), str(target)) for i in indices]
+        return [Path(p) for f in futures for p in f.result()]
+
+
+def render_readme(out=None, required=False, source=None):
+    """Rewrite the generated block of OUT/README.md from SOURCE/results (default OUT; full scale only;
+    without a README nothing, or FileNotFoundError when ``required``).  Returns the paths written."""
+    from . import report
+    out = Path(paths.DEFAULT_OUT if out is None else out)
+    source = out if source is None else Path(source)
+    readme, original = paths.readme(out), paths.readme(source)
+    for path in {readme, original}:
+        if path.is_dir():
+            raise IsADirectoryError(f"{path} is a directory, not a README")
+    if not original.exists():
+        if required:
+            raise FileNotFoundError(f"{original} not found: the results block is rendered into an existing README")
+        return []
+    results = _load_all(paths.results(source))
+    if results["scale"] != "full":
+        raise ValueError(f"{paths.results(source)} holds {results['scale']}-scale results: "
+                         "README's block is rendered from a full run only")
+    try:
+        text = original.read_text()
+    except UnicodeDecodeError:
+        raise ValueError(f"{original} is not UTF-8 text") from None
+    new = report.replace_block(text, "results", report.readme_summary(results, verdicts.portable(results)),
+                               source=original)
+    if readme.is_file() and readme.read_bytes() == new.encode("utf-8"):
+        return []
+    return [write_text(readme, new)]
+
+
+def render(source=None, out=None, progress=False):
+    """Every figure, REPORT.md, machine.md and README's block, from SOURCE/results (default the current
+    directory) into OUT (default SOURCE); returns the paths written.  Nothing is recomputed."""
+    source = Path(paths.DEFAULT_OUT if source is None else source)
+    out = source if out is None else Path(out)
+    _load_all(paths.results(source))                 # refuse missing or mixed results before drawing anything
+    out.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(prefix=".render-", dir=out))
+    try:
+        run_steps(STEPS, source, stage)
+        written = publish_tree(stage, out)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+    if _load_all(paths.results(source))["scale"] == "full":
+        written += render_readme(out, source=source)
+    return written

@@ -1,0 +1,122 @@
+"""The study as a declared pipeline: artefacts computed into results/, everything rendered from them.
+
+``render`` from the committed results gives the committed text byte for byte and every committed
+figure within its tolerance; ``reproduce --only`` recomputes one artefact and leaves the others;
+every step declares what it reads and writes.
+"""
+import ast
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from pchip import cli
+from pchip.study import artefacts, compare, render, reproduce, verdicts
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def rendered(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rendered")
+    done = subprocess.run([sys.executable, "-m", "pchip", "render", "--from", str(ROOT), "--out", str(out)],
+                          capture_output=True, text=True, cwd=out)
+    assert done.returncode == 0, done.stderr
+    return out
+
+
+def test_render_gives_the_committed_text_byte_for_byte(rendered):
+    for name in ("results/REPORT.md", "results/machine.md", "README.md"):
+        assert (rendered / name).read_bytes() == (ROOT / name).read_bytes(), name
+
+
+def test_render_gives_every_committed_figure_within_its_tolerance(rendered):
+    committed = sorted(p.relative_to(ROOT) for p in (ROOT / "figures").iterdir() if p.suffix in (".png", ".gif"))
+    assert {str(p) for p in committed} == {str(p.relative_to(rendered)) for p in (rendered / "figures").iterdir()
+                                           if p.suffix in (".png", ".gif")}
+    for rel in committed:
+        assert compare.images_match(ROOT / rel, rendered / rel), rel
+        assert (rendered / rel.with_suffix(".pdf")).exists() or rel.suffix == ".gif", rel
+
+
+def test_render_writes_nothing_where_everything_already_matches(rendered):
+    again = subprocess.run([sys.executable, "-m", "pchip", "render", "--from", str(ROOT), "--out", str(rendered)],
+                           capture_output=True, text=True, cwd=rendered)
+    assert again.returncode == 0, again.stderr
+    assert again.stdout == "" and "nothing written" in again.stderr
+
+
+def test_only_recomputes_one_artefact_and_keeps_the_others(tmp_path):
+    shutil.copytree(ROOT / "results", tmp_path / "results")
+    shutil.copy(ROOT / "README.md", tmp_path / "README.md")
+    (tmp_path / "results" / "robustness.json").write_text(
+        (ROOT / "results" / "robustness.json").read_text().replace('"samples": 1000000', '"samples": 1000000 ', 1))
+    before = {p.name: p.read_bytes() for p in (tmp_path / "results").iterdir()}
+    written = reproduce.run("full", tmp_path, progress=False, only="fig4_base")
+    after = {p.name: p.read_bytes() for p in (tmp_path / "results").iterdir()}
+    # fig4_base came out as committed, and nothing else was recomputed (the edited robustness file is kept)
+    assert after == before and written == []
+    assert (tmp_path / "results" / "robustness.json").read_bytes() != (ROOT / "results" / "robustness.json").read_bytes()
+    (tmp_path / "results" / "fig4_base.json").write_text('{"artefact": "fig4_base", "scale": "full", '
+                                                        '"seed": 20140513, "data": [["x", "y", "z", 1.0]]}\n')
+    written = reproduce.run("full", tmp_path, progress=False, only="fig4_base")
+    assert {p.name for p in written} == {"fig4_base.json"}
+    assert (tmp_path / "results" / "fig4_base.json").read_bytes() == (ROOT / "results" / "fig4_base.json").read_bytes()
+
+
+def test_only_needs_the_other_artefacts(tmp_path):
+    (tmp_path / "results").mkdir()
+    with pytest.raises(FileNotFoundError, match="run `python -m pchip reproduce` first"):
+        reproduce.run("full", tmp_path, progress=False, only="fig4_base")
+    with pytest.raises(ValueError, match="unknown artefact 'nope'.*root_selection"):
+        reproduce.run("full", tmp_path, progress=False, only="nope")
+
+
+def test_every_step_declares_its_inputs_and_outputs():
+    names = [s.name for s in reproduce.STEPS]
+    assert len(names) == len(set(names))
+    outputs = [o for s in reproduce.STEPS for o in s.outputs]
+    assert len(outputs) == len(set(outputs)), "two steps write the same file"
+    produced = set(outputs)
+    for step in render.STEPS:                         # a rendering step reads stored results or the library only
+        assert all(i in produced or i.startswith("pchip/") for i in step.inputs), step.name
+    committed = {str(p.relative_to(ROOT)) for folder in ("results", "figures") for p in (ROOT / folder).iterdir()}
+    assert committed == produced, "every committed result and figure is some step's declared output"
+    table = reproduce.steps_table()
+    assert all(s.name in table for s in reproduce.STEPS)
+
+
+def test_the_command_line_knows_every_artefact():
+    assert list(cli._ARTEFACTS) == list(artefacts.ARTEFACTS)
+    done = subprocess.run([sys.executable, "-m", "pchip", "reproduce", "--only", "nope"],
+                          capture_output=True, text=True)
+    assert done.returncode == 2 and "unknown artefact 'nope'" in done.stderr
+    listed = subprocess.run([sys.executable, "-m", "pchip", "reproduce", "--list"], capture_output=True, text=True)
+    assert listed.returncode == 0 and "error_split (compute)" in listed.stdout and "report (render)" in listed.stdout
+
+
+def test_the_report_computes_no_verdict():
+    """REPORT.md's prose reads the verdicts; the rules live in pchip.study.verdicts alone."""
+    rules = {"count_verdict", "group_status", "roots_agree", "timing_agrees", "hypothesis_verdict",
+             "ranked_hypotheses", "fig4_answer", "failing_solvers", "over_represented", "compare"}
+    tree = ast.parse((ROOT / "pchip" / "study" / "report.py").read_text())
+    called = {n.func.attr if isinstance(n.func, ast.Attribute) else getattr(n.func, "id", None)
+              for n in ast.walk(tree) if isinstance(n, ast.Call)}
+    assert not called & rules
+
+
+def test_verdicts_are_plain_data():
+    import json
+    results = artefacts.load_all(ROOT / "results")
+    for v in (verdicts.portable(results), verdicts.machine(results)):
+        assert json.loads(json.dumps(v)) == json.loads(json.dumps(v, sort_keys=True))
+
+
+def test_results_of_mixed_runs_are_refused(tmp_path):
+    shutil.copytree(ROOT / "results", tmp_path / "results")
+    path = tmp_path / "results" / "hypotheses.json"
+    path.write_text(path.read_text().replace('"scale": "full"', '"scale": "quick"', 1))
+    with pytest.raises(ValueError, match="mixes the results of runs"):
+        artefacts.load_all(tmp_path / "results")
