@@ -3,8 +3,10 @@ import math
 import os
 import subprocess
 import sys
+from fractions import Fraction
 
 import gmpy2
+import mpmath
 import numpy as np
 import pytest
 
@@ -92,3 +94,31 @@ def test_the_portable_analytic_method_has_the_same_bits_without_simd(tmp_path):
     with np.errstate(all="ignore"):
         here = paper.inv_pchip_poly3.kernel(cr.BACKEND, *x, y)
     assert same(np.load(out), here)
+
+
+# --------------------------------------------------------------------------
+# The scalar libm of the Blender port (SCALAR_LIBM).
+
+def nearest_double(exact):
+    """The double nearest an mpmath value computed far beyond double precision."""
+    exact = mpmath.mpf(exact)
+    man, exp = exact.man_exp                         # |exact| = man * 2^exp
+    exact = (-1 if exact < 0 else 1) * Fraction(int(man)) * Fraction(2) ** int(exp)
+    guess = float(exact)
+    return min((math.nextafter(guess, -math.inf), guess, math.nextafter(guess, math.inf)),
+               key=lambda d: abs(Fraction(d) - exact))
+
+
+def test_the_scalar_libm_is_correctly_rounded():
+    CR = cr.SCALAR_LIBM
+    assert (CR.exp(0.0), CR.log(1.0), CR.cos(0.0), CR.acos(1.0), CR.sqrt(4.0)) == (1.0, 0.0, 1.0, 0.0, 2.0)
+    assert (CR.exp(0.0), CR.log(1.0)) == (math.exp(0.0), math.log(1.0))
+    assert CR.exp(1.0) == math.e and CR.acos(-1.0) == math.pi
+    assert CR.cos(1e22) == 0.523214785395139         # cos(10^22) = 0.52321478539513894549...
+    with mpmath.workprec(300):
+        for name, v in [("exp", 0.1), ("exp", -3.7), ("log", 3.7), ("log", 1e-300), ("acos", 0.3),
+                        ("cos", 10.0), ("cos", 1e22), ("sqrt", 2.0)]:
+            assert getattr(CR, name)(v) == nearest_double(getattr(mpmath, name)(mpmath.mpf(v))), (name, v)
+    assert math.isnan(CR.acos(2.0)) and math.isnan(CR.log(-1.0)) and math.isnan(CR.sqrt(-1.0))
+    assert CR.log(0.0) == -math.inf and CR.exp(1000.0) == math.inf
+    assert CR.exp(-745.0) == 5e-324                   # subnormal, as IEEE double

@@ -13,24 +13,25 @@ import mpmath
 import numpy as np
 import pytest
 
-from pchip.study.ported_solvers import (
+from pchip.study import ports, solvers
+from pchip.study.correctly_rounded import SCALAR_LIBM
+from pchip.study.ports.blender import (
     BLENDER_ROOT_HIGH,
     BLENDER_ROOT_LOW,
-    CORRECTLY_ROUNDED_LIBM,
-    UnitBezier,
-    blender_control_points,
     blender_findzero,
     blender_solve_cubic,
     blender_sqrt3d,
+)
+from pchip.study.ports.browsers import (
+    UnitBezier,
     chromium_solve_curve_x,
-    css_control_points,
-    css_target,
     webkit_classic_solve_curve_x,
     webkit_solve_curve_x,
 )
+from pchip.study.segment_forms import blender_control_points, css_control_points, css_target
 
 BROWSERS = [webkit_classic_solve_curve_x, chromium_solve_curve_x, webkit_solve_curve_x]
-CR = CORRECTLY_ROUNDED_LIBM
+CR = SCALAR_LIBM
 
 
 def traced(solver, *args, **kwargs):
@@ -335,33 +336,6 @@ def test_blender_takes_its_transcendental_functions_from_libm():
 
 
 # --------------------------------------------------------------------------
-# The correctly rounded libm.
-
-def nearest_double(exact):
-    """The double nearest an mpmath value computed far beyond double precision."""
-    exact = mpmath.mpf(exact)
-    man, exp = exact.man_exp                         # |exact| = man * 2^exp
-    exact = (-1 if exact < 0 else 1) * Fraction(int(man)) * Fraction(2) ** int(exp)
-    guess = float(exact)
-    return min((math.nextafter(guess, -math.inf), guess, math.nextafter(guess, math.inf)),
-               key=lambda d: abs(Fraction(d) - exact))
-
-
-def test_correctly_rounded_libm():
-    assert (CR.exp(0.0), CR.log(1.0), CR.cos(0.0), CR.acos(1.0), CR.sqrt(4.0)) == (1.0, 0.0, 1.0, 0.0, 2.0)
-    assert (CR.exp(0.0), CR.log(1.0)) == (math.exp(0.0), math.log(1.0))
-    assert CR.exp(1.0) == math.e and CR.acos(-1.0) == math.pi
-    assert CR.cos(1e22) == 0.523214785395139         # cos(10^22) = 0.52321478539513894549...
-    with mpmath.workprec(300):
-        for name, v in [("exp", 0.1), ("exp", -3.7), ("log", 3.7), ("log", 1e-300), ("acos", 0.3),
-                        ("cos", 10.0), ("cos", 1e22), ("sqrt", 2.0)]:
-            assert getattr(CR, name)(v) == nearest_double(getattr(mpmath, name)(mpmath.mpf(v))), (name, v)
-    assert math.isnan(CR.acos(2.0)) and math.isnan(CR.log(-1.0)) and math.isnan(CR.sqrt(-1.0))
-    assert CR.log(0.0) == -math.inf and CR.exp(1000.0) == math.inf
-    assert CR.exp(-745.0) == 5e-324                   # subnormal, as IEEE double
-
-
-# --------------------------------------------------------------------------
 # The study's mappings.
 
 def hermite(x1, x2, m1, m2, t):
@@ -417,3 +391,37 @@ def test_blender_on_a_segment_whose_cubic_term_vanishes():
     events = []
     assert blender_findzero(y, *q, "double", CR, trace=events.append) == [] and events == ["cardano"]
     assert q[3] - q[0] + 3.0 * (q[1] - q[2]) == 4.440892098500626e-16
+
+
+# --------------------------------------------------------------------------
+# The one interface, and the registry the study's rows come from.
+
+def test_the_registry_holds_the_study_rows_of_the_ports():
+    portable = [n for n in solvers.PORTABLE_SOLVERS if n.startswith(("Blender", "WebKit", "Chromium"))]
+    assert list(ports.SOLVERS) == portable
+    for name, port in ports.SOLVERS.items():
+        assert isinstance(port, ports.PortedSolver) and port.name == name and ports.solver(name) is port
+        assert port.origin in ports.protocol.ORIGINS and port.kind in ports.protocol.KINDS and port.source
+        assert (port.origin, port.kind) in (("browser", "bezier"), ("blender", "hermite"))
+    with pytest.raises(ValueError, match="Blender solve_cubic, float"):
+        ports.solver("Blender solve_cubic, half")
+
+
+def test_each_port_solves_as_its_function():
+    x1, x2, m1, m2, y = 2.0, 4.0, 0.5, 1.5, 2.7
+    p1x, p2x = css_control_points(x1, x2, m1, m2)
+    x = css_target(x1, x2, y)
+    for function, name in ((webkit_classic_solve_curve_x, "WebKit/Chromium classic, eps 1e-12"),
+                           (chromium_solve_curve_x, "Chromium gfx::CubicBezier, eps 1e-7"),
+                           (webkit_solve_curve_x, "WebKit current, eps 1e-7")):
+        port = ports.solver(name)
+        assert port.solve(p1x, p2x, x) == function(p1x, p2x, x, port.epsilon)
+        assert traced(port.solve, p1x, p2x, x) == traced(function, p1x, p2x, x, port.epsilon)
+    for precision in ("float", "double"):
+        port = ports.solver(f"Blender solve_cubic, {precision}")
+        found = blender_findzero(y, *blender_control_points(x1, x2, m1, m2), precision, CR)
+        assert port.solve(x1, x2, m1, m2, y) == found[0]
+    # No root accepted: NaN, as the study records it.
+    assert math.isnan(ports.solver("Blender solve_cubic, double").solve(2.0, 4.0, 1.0, 3.0, 3.0))
+    with pytest.raises(ValueError):
+        ports.blender.BlenderSolveCubic("half")

@@ -1,4 +1,4 @@
-"""Correctly rounded arctan2, cos, sin and power for float64 arrays: the paper's analytic method, portable.
+"""Correctly rounded libm for the study's portable numbers: arrays for the paper, scalars for Blender.
 
 The paper's Poly3 (Fig. 10) calls the C library's pow, atan2, cos and sin.
 NumPy evaluates these with code chosen by the CPU at run time (with AVX-512,
@@ -26,6 +26,11 @@ Ziv's strategy, as correctly rounded libraries (CRlibm, CORE-MATH) use it:
 :data:`BACKEND` is the NumPy backend with these four functions, for the paper
 mirror's kernels (``paper.poly3.kernel(BACKEND, ...)``); everything else in
 those kernels is IEEE arithmetic and square roots, the same bits everywhere.
+
+:data:`SCALAR_LIBM` is the scalar counterpart for the ports, which call C's
+libm one double at a time (Blender's ``solve_cubic``: sqrt, exp, log, acos,
+cos): each call goes straight to MPFR, since a Python float per call gains
+nothing from the long double screen above.
 """
 from __future__ import annotations
 
@@ -36,7 +41,8 @@ import numpy as np
 
 from ..backend import NumpyBackend
 
-__all__ = ["LONG_DOUBLE_ULPS", "arctan2", "cos", "sin", "power", "BACKEND", "fallback_share"]
+__all__ = ["LONG_DOUBLE_ULPS", "arctan2", "cos", "sin", "power", "BACKEND", "fallback_share",
+           "SCALAR_LIBM"]
 
 #: The long double evaluation's assumed error, in its own ulps (see step 2).
 LONG_DOUBLE_ULPS = 16
@@ -127,3 +133,24 @@ class CorrectlyRoundedBackend(NumpyBackend):
 
 
 BACKEND = CorrectlyRoundedBackend()
+
+
+def _scalar(name):
+    """The correctly rounded scalar ``name`` (a gmpy2 function): one double in, one out."""
+    function = getattr(gmpy2, name)
+
+    def evaluate(v):
+        # gmpy2.context (not the deprecated local_context): evaluate in IEEE double, then restore.
+        with gmpy2.context(_CONTEXT):
+            return float(function(gmpy2.mpfr(float(v))))
+
+    evaluate.__name__ = name
+    evaluate.__doc__ = f"The double nearest the exact {name}(v) (MPFR); NaN outside the domain."
+    return evaluate
+
+
+#: ``sqrt``, ``exp``, ``log``, ``acos``, ``cos`` on one double, correctly rounded (MPFR in
+#: IEEE double: 53 bits, the double exponent range, subnormals), the same results on every
+#: machine; the ``libm`` of :mod:`pchip.study.ports.blender`.  Outside a domain they return
+#: NaN (log(0) = -inf) and on overflow inf, as C does, where :mod:`math` would raise.
+SCALAR_LIBM = types.SimpleNamespace(**{name: _scalar(name) for name in ("sqrt", "exp", "log", "acos", "cos")})

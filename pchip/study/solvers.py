@@ -18,7 +18,7 @@ Each solver gets the segment in the form it takes:
   ``CubicHermiteSpline.solve``, ``numpy.roots`` on the power form, Blender's
   ``solve_cubic`` on the Bezier control values x1, x1 + m1/3, x2 - m2/3, x2;
 * the CSS timing function a browser would see (normalised to [0, 1], see
-  :func:`pchip.study.ported_solvers.css_control_points`): the browser ports.
+  :func:`pchip.study.segment_forms.css_control_points`): the browser ports.
   t is the same parameter on the normalised curve, so its error is read
   against the same t*.  The normalisation rounds p1x, p2x and the target
   (y - x1) / (x2 - x1): part of what a browser user gets.
@@ -49,8 +49,9 @@ import numpy as np
 from .. import exact, paper, reference
 from .. import solver as inv
 from ..backend import NUMPY
-from . import correctly_rounded, ported_solvers as ports
+from . import correctly_rounded, ports
 from .sampling import adversarial, sample
+from .segment_forms import css_control_points, css_target
 from .timing import median_seconds
 
 __all__ = ["SETS", "PORTABLE_SOLVERS", "PLATFORM_SOLVERS", "FLOOR", "BROWSER_EPSILONS", "cases",
@@ -59,7 +60,7 @@ __all__ = ["SETS", "PORTABLE_SOLVERS", "PLATFORM_SOLVERS", "FLOOR", "BROWSER_EPS
 SETS = ("random", "increasing", "adversarial")
 
 #: The classic WebKit/Chromium solver's tolerances: Chromium's default, and two more.
-BROWSER_EPSILONS = (1e-7, 1e-6, 1e-12)
+BROWSER_EPSILONS = ports.BROWSER_EPSILONS
 
 PORTABLE_SOLVERS = (
     "accurate (this project)",
@@ -119,30 +120,20 @@ def _scipy_solve(x1, x2, m1, m2, y):
     return float(roots[0]) if len(roots) else None
 
 
+def _on_hermite(port):
+    """A port as f(x1, x2, m1, m2, y): a ``"bezier"`` port gets the segment's CSS timing function."""
+    if port.kind == "hermite":
+        return port.solve
+
+    def solve(x1, x2, m1, m2, y):
+        p1x, p2x = css_control_points(x1, x2, m1, m2)
+        return port.solve(p1x, p2x, css_target(x1, x2, y))
+    return solve
+
+
 def _hermite_solvers():
-    libm = ports.CORRECTLY_ROUNDED_LIBM
-
-    def blender(precision):
-        def solve(x1, x2, m1, m2, y):
-            roots = ports.blender_findzero(y, *ports.blender_control_points(x1, x2, m1, m2),
-                                           precision=precision, libm=libm)
-            return roots[0] if roots else None
-        return solve
-
-    def browser(function, epsilon):
-        def solve(x1, x2, m1, m2, y):
-            p1x, p2x = ports.css_control_points(x1, x2, m1, m2)
-            return function(p1x, p2x, ports.css_target(x1, x2, y), epsilon)
-        return solve
-
-    solvers = {
-        "Blender solve_cubic, float": blender("float"),
-        "Blender solve_cubic, double": blender("double"),
-    }
-    for eps in BROWSER_EPSILONS:
-        solvers[f"WebKit/Chromium classic, eps {eps:.0e}".replace("e-0", "e-")] = browser(ports.webkit_classic_solve_curve_x, eps)
-    solvers["Chromium gfx::CubicBezier, eps 1e-7"] = browser(ports.chromium_solve_curve_x, 1e-7)
-    solvers["WebKit current, eps 1e-7"] = browser(ports.webkit_solve_curve_x, 1e-7)
+    """Solvers of a Hermite segment, per call: {name: f(x1, x2, m1, m2, y) -> t (NaN or None: no root)}."""
+    solvers = {name: _on_hermite(port) for name, port in ports.SOLVERS.items()}
     solvers["numpy.roots (power form)"] = _numpy_roots
     solvers["SciPy CubicHermiteSpline.solve"] = _scipy_solve
     return solvers
