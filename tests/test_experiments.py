@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from pchip import paper
-from pchip.study import experiments, timing
+from pchip.study import experiments, timing, toolchain
 
 
 def test_robustness_counts_are_nested_and_complete():
@@ -94,14 +94,14 @@ def test_summary_keys():
 
 def test_compiled_listing_matches_the_mirror():
     """The paper's C++ listing, compiled, against pchip.paper on the same inputs."""
-    if timing.compiler() is None:
+    if toolchain.compiler() is None:
         pytest.skip("no C++ compiler")
     import tempfile
     params = timing.parameters(seed=8)
     with tempfile.TemporaryDirectory() as tmp:
-        exe = timing.build_listing(tmp)
-        out = timing.run_listing(exe, "eval", params).reshape(-1, 2)
-        newton_ns, analytic_ns, _ = timing.run_listing(exe, "time", params, 10_000)
+        exe = toolchain.build_listing(tmp)
+        out = toolchain.run_listing(exe, "eval", params).reshape(-1, 2)
+        newton_ns, analytic_ns, _ = toolchain.run_listing(exe, "time", params, 10_000)
     x, y = params[:, :4].T, params[:, 4]
     assert np.array_equal(out[:, 0], paper.inv_pchip_newton(*x, y))
     # The C library's pow/atan2/cos/sin and NumPy's differ in the last bits.

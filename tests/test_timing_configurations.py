@@ -1,4 +1,4 @@
-"""pchip.study.timing.compiled_configurations and its rows in the timing section (small calls)."""
+"""pchip.study.timing.compiled_configurations, the toolchain it builds with, and its rows in the timing section (small calls)."""
 import json
 import platform
 import shutil
@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from pchip.study import report, timing
+from pchip.study import report, timing, toolchain
 
 ROOT = Path(__file__).resolve().parents[1]
 X86 = platform.machine().lower() in ("x86_64", "amd64", "i386", "i686")
@@ -18,7 +18,7 @@ NAMES = [name for name, _ in timing.CONFIGURATIONS]
 def test_the_configurations_asked_for_and_the_baseline_unchanged():
     assert NAMES == ["-O0", "-O1", "-O2", "-O3", "-O2 -ffast-math", "32-bit x87", "32-bit SSE2"]
     flags = dict(timing.CONFIGURATIONS)
-    assert flags["-O2"] == timing.BASELINE_FLAGS == ("-O2",)
+    assert flags["-O2"] == toolchain.BASELINE_FLAGS == ("-O2",)
     assert flags["32-bit x87"] == ("-O2", "-m32", "-mfpmath=387")
     assert flags["32-bit SSE2"] == ("-O2", "-m32", "-msse2", "-mfpmath=sse")
 
@@ -31,7 +31,7 @@ def test_one_rule_for_timing_and_report():
 
 @pytest.fixture(scope="module")
 def rows():
-    if timing.compiler() is None:
+    if toolchain.compiler() is None:
         pytest.skip("no C++ compiler")
     return timing.compiled_configurations(20_000, seed=3)
 
@@ -39,7 +39,7 @@ def rows():
 def test_every_configuration_builds_where_the_toolchain_allows(rows):
     assert [r["name"] for r in rows] == NAMES
     with tempfile.TemporaryDirectory() as tmp:
-        m32_missing = timing.multilib_missing(tmp)
+        m32_missing = toolchain.multilib_missing(tmp)
     for row, (name, flags) in zip(rows, timing.CONFIGURATIONS):
         assert row["flags"] == " ".join(flags)
         if "-m32" in flags and m32_missing is not None:
@@ -75,7 +75,7 @@ def test_the_x87_build_uses_x87(rows):
 @pytest.fixture
 def no_m32(tmp_path, monkeypatch):
     """$CXX: the real compiler, except that anything with -m32 fails as a missing multilib does."""
-    real = timing.compiler()
+    real = toolchain.compiler()
     if real is None:
         pytest.skip("no C++ compiler")
     wrapper = tmp_path / "cxx-without-multilib"
@@ -86,22 +86,22 @@ def no_m32(tmp_path, monkeypatch):
                        f'exec "{real}" "$@"\n')
     wrapper.chmod(wrapper.stat().st_mode | stat.S_IXUSR)
     monkeypatch.setenv("CXX", str(wrapper))
-    assert timing.compiler() == str(wrapper)
+    assert toolchain.compiler() == str(wrapper)
     return wrapper
 
 
 def test_a_missing_multilib_gives_the_how_to_row(no_m32, tmp_path):
     if not X86:
         pytest.skip("x86 only: elsewhere the rows say the builds need an x86 machine")
-    howto, reason = timing.multilib_missing(tmp_path)
-    assert howto == timing.MULTILIB_HOWTO and "g++-multilib" in howto and "\n" not in howto
+    howto, reason = toolchain.multilib_missing(tmp_path)
+    assert howto == toolchain.MULTILIB_HOWTO and "g++-multilib" in howto and "\n" not in howto
     assert "cannot find -lstdc++" in reason
     picked = [c for c in timing.CONFIGURATIONS if c[0] in ("-O2", "32-bit x87", "32-bit SSE2")]
     rows = timing.compiled_configurations(1000, configurations=picked)
     assert [r["name"] for r in rows] == ["-O2", "32-bit x87", "32-bit SSE2"]
     assert rows[0]["newton_ns_per_call"] > 0
     for row in rows[1:]:
-        assert row["missing"] == timing.MULTILIB_HOWTO and "cannot find -lstdc++" in row["reason"]
+        assert row["missing"] == toolchain.MULTILIB_HOWTO and "cannot find -lstdc++" in row["reason"]
         assert "analytic_over_newton" not in row
     text = report._timing_section({**json.loads((ROOT / "results" / "timing.json").read_text()),
                                    "configurations": rows, "configuration_calls": 1000})
@@ -109,7 +109,7 @@ def test_a_missing_multilib_gives_the_how_to_row(no_m32, tmp_path):
 
 
 def test_no_compiler_gives_how_to_rows(monkeypatch):
-    monkeypatch.setattr(timing, "compiler", lambda: None)
+    monkeypatch.setattr(toolchain, "compiler", lambda: None)
     rows = timing.compiled_configurations(1000)
     assert [r["name"] for r in rows] == NAMES and all("no C++ compiler" in r["missing"] for r in rows)
 
@@ -151,7 +151,7 @@ def test_the_timing_section_renders_with_and_without_configurations():
     rows = [_row("-O0", "-O0", 150.0, 210.0), _row("-O2", "-O2", 64.0, 90.0),
             _row("32-bit x87", "-O2 -m32 -mfpmath=387", 130.0, 250.0, unit="x87"),
             {"name": "32-bit SSE2", "flags": "-O2 -m32 -msse2 -mfpmath=sse",
-             "missing": timing.MULTILIB_HOWTO, "reason": "g++ -m32: cannot find -lstdc++"}]
+             "missing": toolchain.MULTILIB_HOWTO, "reason": "g++ -m32: cannot find -lstdc++"}]
     text = report._timing_section({**old, "configurations": rows, "configuration_calls": 5000})
     lines = text.splitlines()
     x87 = next(line for line in lines if line.startswith("| 32-bit x87 |"))
@@ -159,7 +159,7 @@ def test_the_timing_section_renders_with_and_without_configurations():
     o2 = next(line for line in lines if line.startswith("| -O2 |"))
     assert "| 1.41 |" in o2 and "| no |" in o2
     sse2 = next(line for line in lines if line.startswith("| 32-bit SSE2 |"))
-    assert timing.MULTILIB_HOWTO in sse2
+    assert toolchain.MULTILIB_HOWTO in sse2
     assert all(line.count("|") == 9 for line in lines if line.startswith("| -O") or line.startswith("| 32-bit"))
     verdict = next(line for line in lines if line.startswith("Verdict on the configurations"))
     assert "`32-bit x87` gives the paper's 2 ± 0.3" in verdict and "`-O0` and `-O2` do not" in verdict

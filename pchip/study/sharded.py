@@ -26,7 +26,7 @@ from jax.sharding import Mesh, PartitionSpec as P
 from .. import jax as pj
 from .. import paper
 from .experiments import THRESHOLDS
-from .timing import in_x64
+from .jax_scope import in_x64
 
 __all__ = ["counts"]
 

@@ -50,9 +50,9 @@ from .. import exact, paper, reference
 from .. import solver as inv
 from ..backend import NUMPY
 from . import correctly_rounded, ports
+from .clock import median_seconds
 from .sampling import adversarial, sample
 from .segment_forms import css_control_points, css_target
-from .timing import median_seconds
 
 __all__ = ["SETS", "PORTABLE_SOLVERS", "PLATFORM_SOLVERS", "FLOOR", "BROWSER_EPSILONS", "cases",
            "rounded_tangents", "solve_all", "statistics", "subnormal_keys", "study", "timings"]
