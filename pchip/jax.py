@@ -1,4 +1,4 @@
-"""The JAX backend: the project's inverse PCHIP and the paper's two solvers.
+"""The JAX backend: the project's inverse PCHIP, per segment, per spline and per CSS curve.
 
 Everything here computes in float64, and JAX computes in float32 unless its
 64-bit mode is on.  Importing this module changes no JAX setting (JAX's
@@ -25,9 +25,11 @@ float32 and float64 in one computation behind the user's back.
   x1 == x2, the derivatives are 0.
 * :func:`inverse_hermite` -- the per-segment inverse from end values and
   tangents, used by :meth:`pchip.Spline.inverse` with ``backend="jax"``.
-* :func:`paper_newton` and :func:`paper_poly3` -- the paper's InvPCHIP
-  (Eqs. 10-11, a ``while_loop`` per call) and InvPCHIP_Poly3 (Fig. 11), for
-  the compiled scalar timing of Section III.
+* :func:`spline_inverse` and :func:`bezier_parameter` -- the same core under
+  :meth:`pchip.Spline.inverse` and :meth:`pchip.CubicBezier.parameter`.
+
+(The paper's own two solvers traced in JAX, for the study's timing, are
+:mod:`pchip.study.paper_jax`; they are built on :data:`BACKEND`.)
 
 Speed and numerics on XLA:CPU:
 
@@ -38,9 +40,9 @@ Speed and numerics on XLA:CPU:
   they trace plainly and run with XLA's defaults (``benchmarks/run.py``
   times both).
 * XLA contracts ``a * b + c`` into fused multiply-adds, so ``fast`` results
-  (and the paper's methods) may differ from NumPy's in the last few bits;
-  ``accurate`` results are the correctly rounded doubles either way, the
-  same as NumPy's bit for bit (``tests/test_whole_range.py``).
+  (and anything else traced on :data:`BACKEND`) may differ from NumPy's in
+  the last few bits; ``accurate`` results are the correctly rounded doubles
+  either way, the same as NumPy's bit for bit (``tests/test_whole_range.py``).
 * ``accurate``'s undecided inversions (rare: near-ties and extreme
   magnitudes, see :mod:`pchip.solver`) are settled on the host by
   :mod:`pchip.exact` through ``jax.pure_callback``, inside a ``lax.cond``
@@ -73,7 +75,6 @@ from . import exact as _exact  # noqa: E402
 from ._core.inversions import bezier_encoded  # noqa: E402
 from ._core import tangents as _tangents  # noqa: E402
 from ._core.css import bezier_slope, bezier_x  # noqa: E402
-from . import paper as _paper  # noqa: E402
 from .backend import NUMPY  # noqa: E402
 from .fusible import reciprocal as _fusible_reciprocal  # noqa: E402
 from .hermite import hermite, hermite_derivative  # noqa: E402
@@ -82,8 +83,7 @@ from .piecewise import InverseTables, curve_inverse  # noqa: E402
 from .validation import NotRealError, broadcast, check_finite, check_unit, real_array  # noqa: E402
 
 __all__ = ["X64_HELP", "require_x64", "JaxBackend", "BACKEND", "COMPILER_OPTIONS", "pchip_value", "inverse_kernel", "inverse",
-           "hermite_inverse_kernel", "inverse_hermite", "real_jax_array", "paper_poly3",
-           "paper_poly3_code", "paper_newton", "spline_inverse", "device_tables", "bezier_parameter_kernel",
+           "hermite_inverse_kernel", "inverse_hermite", "real_jax_array", "spline_inverse", "device_tables", "bezier_parameter_kernel",
            "bezier_parameter"]
 
 X64_HELP = ("pchip.jax computes in float64, but JAX's 64-bit mode is off: call "
@@ -499,40 +499,6 @@ def inverse_hermite(x1, x2, m1, m2, y, *, method=DEFAULT_METHOD):
     if not any(isinstance(a, jax.core.Tracer) for a in args[:4]):
         check_monotone_tangents(*(np.asarray(a) for a in args[:4]))
     return _inverse_hermite_jit(*args, method=method)
-
-
-def paper_poly3(x0, x1, x2, x3, y):
-    """Fig. 11 (InvPCHIP_Poly3) traced in JAX, from the mirror's own code."""
-    require_x64()
-    return _paper.inv_pchip_poly3.kernel(BACKEND, x0, x1, x2, x3, y)
-
-
-def paper_poly3_code(x0, x1, x2, x3, y):
-    """Poly3's branch code (see :func:`pchip.paper.poly3`) traced in JAX."""
-    return _paper.inv_pchip_poly3.kernel(BACKEND, x0, x1, x2, x3, y, return_root=True)[1]
-
-
-def paper_newton(x0, x1, x2, x3, y, delta=1e-9, max_iter=_paper.NEWTON_MAX_ITER):
-    """Eqs. (10)-(11) for one segment, as a ``while_loop`` (a scalar call in C)."""
-    require_x64()
-    m1, m2 = _paper.tangents.kernel(BACKEND, x0, x1, x2, x3)
-
-    def cond(state):
-        _, n, done = state
-        return (~done) & (n < max_iter)
-
-    def body(state):
-        t, n, _ = state
-        t_new, flat = _paper.newton_step.kernel(BACKEND, x1, x2, m1, m2, y, t)
-        done = flat | (jnp.abs(t_new - t) < delta) | jnp.isnan(t_new)
-        return t_new, n + 1, done
-
-    # The initial state derives from y so that it carries y's sharding type
-    # (under shard_map a constant would not match the loop's output).
-    y = jnp.asarray(y, dtype=jnp.float64)
-    t0 = jnp.full_like(y, 0.5)
-    t, _, _ = lax.while_loop(cond, body, (t0, 0, jnp.zeros_like(y, dtype=bool)))
-    return jnp.clip(t, 0.0, 1.0)
 
 
 def device_tables(tables):

@@ -224,8 +224,8 @@ def inv_pchip_newton(be, x0, x1, x2, x3, y, delta=1e-9, max_iter=NEWTON_MAX_ITER
     f'(t_n) = 0 the iteration stops at t_n (so x1 == x2, where f' is
     identically 0, returns 0.5 as the analytic method does).  The result is
     clamped to [0, 1] like Fig. 11's.  NaN input stays NaN.  The loop runs
-    on the host (``be.xp`` NumPy); :func:`pchip.jax.paper_newton` is the JAX
-    form of it.
+    on the host (``be.xp`` NumPy); the study's
+    :func:`pchip.study.paper_jax.paper_newton` is the JAX form of it.
     """
     xp = be.xp
     m1, m2 = tangents.kernel(be, x0, x1, x2, x3)

@@ -111,7 +111,7 @@ def test_compiled_listing_matches_the_mirror():
 
 def test_jax_paper_solvers_match_numpy():
     import jax
-    from pchip import jax as pj
+    from pchip.study import paper_jax as pj
     params = timing.parameters(seed=9)
     x, y = params[:, :4].T, params[:, 4]
     tn = np.asarray(jax.vmap(pj.paper_newton)(*x, y))
@@ -126,6 +126,6 @@ def test_jax_paper_solvers_match_numpy():
 
 
 def test_scalar_loop_and_batched_timings_run():
-    from pchip import jax as pj
+    from pchip.study import paper_jax as pj
     assert timing.scalar_loop(pj.paper_newton, 1000, repeats=1) > 0
     assert timing.batched(paper.inv_pchip_poly3, 1000, repeats=1) > 0

@@ -27,6 +27,7 @@ from .. import jax as pj
 from .. import paper
 from .experiments import THRESHOLDS
 from .jax_scope import in_x64
+from .paper_jax import paper_newton, paper_poly3, paper_poly3_code
 
 __all__ = ["counts"]
 
@@ -47,11 +48,11 @@ def _batch_counts(key, distribution, batch):
     """Root codes and robustness counts (int64 vector) for one batch."""
     x, t0 = _draw(key, distribution, batch)
     y = paper.pchip.kernel(pj.BACKEND, x[0], x[1], x[2], x[3], t0)
-    code = pj.paper_poly3_code(x[0], x[1], x[2], x[3], y)
+    code = paper_poly3_code(x[0], x[1], x[2], x[3], y)
     roots = jnp.stack([jnp.sum(code == c) for c in _CODES])
     limits = jnp.asarray([float(t) for t in THRESHOLDS])
     rows = []
-    for solver in (pj.paper_poly3, jax.vmap(pj.paper_newton),
+    for solver in (paper_poly3, jax.vmap(paper_newton),
                    lambda *a: pj.inverse_kernel(*a, "fast")):
         eps = jnp.abs(solver(x[0], x[1], x[2], x[3], y) - t0)
         rows.append(jnp.sum(eps[:, None] > limits[None, :], axis=0))

@@ -152,9 +152,10 @@ def compiled_configurations(calls, seed=0, progress=False, configurations=CONFIG
 def scalar_solvers():
     """The JAX scalar solvers timed: the paper's two and the project's two."""
     from .. import jax as pj
+    from .paper_jax import paper_newton, paper_poly3
     return {
-        "newton": pj.paper_newton,
-        "analytic": pj.paper_poly3,
+        "newton": paper_newton,
+        "analytic": paper_poly3,
         "fast": lambda *a: pj.inverse_kernel(*a, "fast"),
         "accurate": lambda *a: pj.inverse_kernel(*a, "accurate"),
     }
