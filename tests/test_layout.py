@@ -181,3 +181,32 @@ def test_the_library_core_needs_numpy_only():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split("\n")[:2] == ["", ""], f"importing the library loaded {out.stdout.strip()}"
+
+
+def children(package):
+    """The modules and subpackages directly in ``package`` (a folder with an __init__.py)."""
+    return sorted({p.stem for p in package.glob("*.py") if p.name != "__init__.py"}
+                  | {p.parent.name for p in package.glob("*/__init__.py")})
+
+
+STUDY_PACKAGES = [p.parent for p in sorted((PACKAGE / "study").rglob("__init__.py"))]
+
+
+@pytest.mark.parametrize("package", STUDY_PACKAGES, ids=lambda p: module_name(p / "__init__.py"))
+def test_the_study_packages_list_every_module(package):
+    """Each study package's docstring has a "Modules" list naming exactly its modules, so a module
+    added, moved or deleted is placed on the map where a reader looks first."""
+    doc = ast.get_docstring(ast.parse((package / "__init__.py").read_text()))
+    assert "Modules\n-------\n" in doc, f"{package} has no Modules section"
+    section = doc.split("Modules\n-------\n", 1)[1].split("\n\n", 1)[0]
+    listed = sorted(line.split()[0] for line in section.splitlines() if line.strip())
+    assert listed == children(package)
+
+
+def test_the_layout_page_names_every_study_module():
+    text = (ROOT / "docs" / "layout.md").read_text()
+    for path in sorted((PACKAGE / "study").rglob("*.py")):
+        if path.name == "__init__.py":
+            assert f"`{path.parent.relative_to(ROOT).as_posix()}/`" in text or path.parent == PACKAGE / "study", path
+            continue
+        assert f"`{path.relative_to(ROOT).as_posix()}`" in text or f"`{path.name}`" in text, path

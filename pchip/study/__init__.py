@@ -5,14 +5,26 @@ uses it.  It needs the ``study`` extra (matplotlib, tqdm, sympy, jax).
 
 Modules
 -------
-sampling        the random inputs of the experiments
-experiments     Section III: root selection, robustness, hypotheses, error split
-timing          Section III: compiled C++ (csrc/paper_listing.cpp) and JAX timings
-sharded         Section III counts with shard_map over all JAX devices
-figures         Figures 1-6 and the accuracy study's figures (style: pchip.mplstyle)
-camera_figures  the camera application's figures (path, time warp, zoom GIF)
-report          results/REPORT.md and README's generated block
-reproduce       ``python -m pchip reproduce``: every number and figure
-paths           where a run writes (OUT/results, OUT/figures, OUT/README.md)
-publish         atomic file writes, used for every file written
+sampling           the random inputs of the experiments
+experiments        Section III: root selection, robustness, hypotheses, error split
+count_test         the verdict rule for counts: an exact test at the sample sizes drawn
+timing             Section III timings: the compiled C++ listing's builds, JAX loops, batches
+toolchain          the C++ compiler, the listing's build and run (csrc/paper_listing.cpp), arithmetic probes
+clock              median wall times, the one timer of every timing
+jax_scope          JAX's 64-bit mode on for the duration of each of the study's JAX runs
+paper_jax          the paper's Newton and Poly3 traced in JAX (the library's JAX backend)
+sharded            Section III counts with shard_map over all JAX devices
+correctly_rounded  the correctly rounded libm of the portable numbers (arrays and scalars)
+solvers            the solvers-in-use study: this project, the paper, the ports, NumPy, SciPy
+segment_forms      a Hermite segment as a CSS timing function and as Blender's Bezier
+ports              our ports of the browsers' and Blender's solvers, one interface, by name
+figures            Figures 1-6 and the accuracy study's figures (style: pchip.mplstyle)
+camera_figures     the camera application's figures (path, time warp, zoom GIF)
+report             results/REPORT.md and README's generated block
+reproduce          ``python -m pchip reproduce``: every number and figure
+compare            numbers exactly and figures within a tolerance, against committed results
+verify             ``python -m pchip verify``: a fresh run compared with the committed one
+platform_record    what machine a run was made on
+paths              where a run writes (OUT/results, OUT/figures, OUT/README.md)
+publish            atomic file writes, used for every file written
 """
