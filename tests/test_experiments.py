@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from pchip import paper
-from pchip.study import experiments, timing
+from pchip.study import experiments, timing, toolchain
 
 
 def test_robustness_counts_are_nested_and_complete():
@@ -94,14 +94,14 @@ def test_summary_keys():
 
 def test_compiled_listing_matches_the_mirror():
     """The paper's C++ listing, compiled, against pchip.paper on the same inputs."""
-    if timing.compiler() is None:
+    if toolchain.compiler() is None:
         pytest.skip("no C++ compiler")
     import tempfile
     params = timing.parameters(seed=8)
     with tempfile.TemporaryDirectory() as tmp:
-        exe = timing.build_listing(tmp)
-        out = timing.run_listing(exe, "eval", params).reshape(-1, 2)
-        newton_ns, analytic_ns, _ = timing.run_listing(exe, "time", params, 10_000)
+        exe = toolchain.build_listing(tmp)
+        out = toolchain.run_listing(exe, "eval", params).reshape(-1, 2)
+        newton_ns, analytic_ns, _ = toolchain.run_listing(exe, "time", params, 10_000)
     x, y = params[:, :4].T, params[:, 4]
     assert np.array_equal(out[:, 0], paper.inv_pchip_newton(*x, y))
     # The C library's pow/atan2/cos/sin and NumPy's differ in the last bits.
@@ -111,7 +111,7 @@ def test_compiled_listing_matches_the_mirror():
 
 def test_jax_paper_solvers_match_numpy():
     import jax
-    from pchip import jax as pj
+    from pchip.study import paper_jax as pj
     params = timing.parameters(seed=9)
     x, y = params[:, :4].T, params[:, 4]
     tn = np.asarray(jax.vmap(pj.paper_newton)(*x, y))
@@ -126,6 +126,6 @@ def test_jax_paper_solvers_match_numpy():
 
 
 def test_scalar_loop_and_batched_timings_run():
-    from pchip import jax as pj
+    from pchip.study import paper_jax as pj
     assert timing.scalar_loop(pj.paper_newton, 1000, repeats=1) > 0
     assert timing.batched(paper.inv_pchip_poly3, 1000, repeats=1) > 0

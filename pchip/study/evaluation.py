@@ -10,8 +10,8 @@ segment in the form of its ``kind``, as the study's solvers do:
   exact harmonic-mean tangents rounded once to doubles
   (:func:`pchip.study.solvers.rounded_tangents`), as Blender and SciPy get it;
 * ``"bezier"``: ``(p1x, p2x, x) -> t``, the CSS timing function the segment
-  is, normalised to [0, 1] (:func:`pchip.study.ported_solvers.css_control_points`
-  and :func:`~pchip.study.ported_solvers.css_target`), as the browsers get it;
+  is, normalised to [0, 1] (:func:`pchip.study.segment_forms.css_control_points`
+  and :func:`~pchip.study.segment_forms.css_target`), as the browsers get it;
 * ``"pchip"``: ``(x0, x1, x2, x3, y) -> t``, the keys, as this project's and
   the paper's solvers get them.
 
@@ -33,7 +33,7 @@ The statistics are :func:`pchip.study.solvers.statistics`' (one place);
 here they are only renamed (``q99_ulps`` -> ``p99_ulps``) and the shares
 given as fractions.  Only the solver is timed, on the inputs already in its
 form (NumPy arrays if it is vectorised, Python floats otherwise), with
-:func:`pchip.study.timing.median_seconds`.
+:func:`pchip.study.clock.median_seconds`.
 """
 from __future__ import annotations
 
@@ -45,10 +45,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import exact, reference
-from . import ported_solvers as ports
+from . import segment_forms
 from . import report
 from . import solvers as study
-from .timing import median_seconds
+from .clock import median_seconds
 
 __all__ = ["KINDS", "DEFAULT_N", "DEFAULT_SEED", "DEFAULT_TIME_LIMIT", "TIMING_REPEATS", "SolverError",
            "Evaluation", "evaluate", "solver_name", "comparison_rows", "comparison_figure"]
@@ -154,9 +154,9 @@ def _inputs(kind, rows):
     m2 = np.array([m[1] for m in tangents])
     if kind == "hermite":
         return x1, x2, m1, m2, y
-    control = [ports.css_control_points(*a) for a in zip(x1.tolist(), x2.tolist(), m1.tolist(), m2.tolist())]
+    control = [segment_forms.css_control_points(*a) for a in zip(x1.tolist(), x2.tolist(), m1.tolist(), m2.tolist())]
     return (np.array([c[0] for c in control]), np.array([c[1] for c in control]),
-            np.array([ports.css_target(*a) for a in zip(x1.tolist(), x2.tolist(), y.tolist())]))
+            np.array([segment_forms.css_target(*a) for a in zip(x1.tolist(), x2.tolist(), y.tolist())]))
 
 
 #: The floor of each form: the correctly rounded root of the doubles the solver is given.

@@ -420,7 +420,7 @@ def _solvers_section(study, verdict, rel):
         "## 8. How the inverse solvers in use today fare",
         "The paper's problem, t with P(t) = y on a cubic segment, is solved every frame by browsers (CSS "
         "`cubic-bezier()` easing), Blender (F-curves) and SciPy. `pchip.study.solvers` runs our ports of them "
-        "(`pchip.study.ported_solvers`, written from the upstream sources and each checked against "
+        "(`pchip.study.ports`, written from the upstream sources and each checked against "
         "hand-worked cases of its algorithm in `tests/test_ported_solvers.py`) and the paper's and this "
         f"project's solvers on {study['cases_per_set']} PCHIP segments per set (seed {study['seed']}): random "
         "keys, increasing keys, and the adversarial families (flat end tangents with y a few ulps from that "
