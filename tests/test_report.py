@@ -75,8 +75,6 @@ def test_a_missing_block_is_named():
 def _thinned(data, factor, rng):
     """The committed results as a run of ``factor`` times the cases would have drawn them
     (each count thinned binomially; ``rng=None``: the expected counts, rounded)."""
-    import numpy as np
-
     def thin(node):
         if isinstance(node, dict):
             out = {k: thin(v) for k, v in node.items()}

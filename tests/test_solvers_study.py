@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import oracle
-from pchip.study import figures, report, solvers
+from pchip.study import figures, report, solvers, verdicts
 
 
 @pytest.fixture(scope="module")
@@ -66,11 +66,12 @@ def test_the_adversarial_set_has_the_requested_size_and_only_proper_segments():
 
 def test_report_and_figure_render(small_study, tmp_path):
     data = {k: v for k, v in small_study.items() if k != "platform"}
-    text = report._solvers_section(data, lambda name: f"../figures/{name}")
+    text = report._solvers_section(data, verdicts.solvers_in_use(data["portable"]), lambda name: f"../figures/{name}")
     assert "## 8." in text and "accurate (this project)" in text and "study_solvers.png" in text
     assert "Correctly rounded in all 180 cases: `accurate (this project)`" in text
     machine = report._solvers_machine_section({"rows": small_study["platform"],
-                                                "timing": solvers.timings(20, seed=3)})
+                                                "timing": solvers.timings(20, seed=3)},
+                                               {"failing": verdicts.failing_solvers(small_study["platform"])})
     assert "numpy.roots" in machine and "per call, Python" in machine
     fig = figures.solvers_in_use(small_study["portable"])
     figures.save(fig, tmp_path / "study_solvers")

@@ -1,14 +1,13 @@
 """pchip.study.timing.compiled_configurations, the toolchain it builds with, and its rows in the timing section (small calls)."""
 import json
 import platform
-import shutil
 import stat
 import tempfile
 from pathlib import Path
 
 import pytest
 
-from pchip.study import report, timing, toolchain
+from pchip.study import report, timing, toolchain, verdicts
 
 ROOT = Path(__file__).resolve().parents[1]
 X86 = platform.machine().lower() in ("x86_64", "amd64", "i386", "i686")
@@ -23,10 +22,9 @@ def test_the_configurations_asked_for_and_the_baseline_unchanged():
     assert flags["32-bit SSE2"] == ("-O2", "-m32", "-msse2", "-mfpmath=sse")
 
 
-def test_one_rule_for_timing_and_report():
-    assert timing.TIMING_TOLERANCE == report.TIMING_TOLERANCE
-    for ratio in (1.4, 1.69, 1.7, 2.0, 2.3, 2.31, 7.5):
-        assert timing.ratio_agrees(ratio) == report.timing_agrees(ratio)
+def test_the_timing_rule():
+    assert [verdicts.timing_agrees(r) for r in (1.4, 1.69, 1.71, 2.0, 2.29, 2.31, 7.5)] == \
+        [False, False, True, True, True, False, False]
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +46,7 @@ def test_every_configuration_builds_where_the_toolchain_allows(rows):
         assert "missing" not in row, row
         assert row["newton_ns_per_call"] > 0 and row["analytic_ns_per_call"] > 0
         assert row["analytic_over_newton"] == pytest.approx(row["analytic_ns_per_call"] / row["newton_ns_per_call"])
-        assert row["agrees"] == timing.ratio_agrees(row["analytic_over_newton"])
+        assert "agrees" not in row                            # the verdict is pchip.study.verdicts'
         # The timed code computes the inverse: -ffast-math and x87's extended
         # precision move the last bits (Newton may then stop a step apart).
         assert row["eval_max_abs_diff"]["newton"] < 1e-9, name
@@ -103,8 +101,8 @@ def test_a_missing_multilib_gives_the_how_to_row(no_m32, tmp_path):
     for row in rows[1:]:
         assert row["missing"] == toolchain.MULTILIB_HOWTO and "cannot find -lstdc++" in row["reason"]
         assert "analytic_over_newton" not in row
-    text = report._timing_section({**json.loads((ROOT / "results" / "timing.json").read_text()),
-                                   "configurations": rows, "configuration_calls": 1000})
+    t = {**_stored_timing(), "configurations": rows, "configuration_calls": 1000}
+    text = report._timing_section(t, verdicts.timing(t))
     assert "apt-get install g++-multilib" in text and "could not be built here" in text
 
 
@@ -133,26 +131,31 @@ def test_timing_returns_the_configurations(monkeypatch):
     assert seen["args"] == (45, 4, True) and t["configuration_calls"] == 45
 
 
+def _stored_timing():
+    return json.loads((ROOT / "results" / "timing.json").read_text())["data"]
+
+
 def _row(name, flags, newton, analytic, unit="SSE"):
     return {"name": name, "flags": flags, "newton_ns_per_call": newton, "analytic_ns_per_call": analytic,
-            "analytic_over_newton": analytic / newton, "agrees": timing.ratio_agrees(analytic / newton),
+            "analytic_over_newton": analytic / newton,
             "floating_point": {"unit": unit, "flt_eval_method": 2 if unit == "x87" else 0,
                                "x87_arithmetic_instructions": 0, "sse_arithmetic_instructions": 0},
             "eval_max_abs_diff": {"newton": 0.0, "analytic": 3e-12}}
 
 
 def test_the_timing_section_renders_with_and_without_configurations():
-    old = json.loads((ROOT / "results" / "timing.json").read_text())
+    old = _stored_timing()
     old.pop("configurations", None)
     old.pop("configuration_calls", None)
-    text = report._timing_section(old)
+    text = report._timing_section(old, verdicts.timing(old))
     assert "not timed under other compiler configurations" in text and "## Timing" in text
 
     rows = [_row("-O0", "-O0", 150.0, 210.0), _row("-O2", "-O2", 64.0, 90.0),
             _row("32-bit x87", "-O2 -m32 -mfpmath=387", 130.0, 250.0, unit="x87"),
             {"name": "32-bit SSE2", "flags": "-O2 -m32 -msse2 -mfpmath=sse",
              "missing": toolchain.MULTILIB_HOWTO, "reason": "g++ -m32: cannot find -lstdc++"}]
-    text = report._timing_section({**old, "configurations": rows, "configuration_calls": 5000})
+    t = {**old, "configurations": rows, "configuration_calls": 5000}
+    text = report._timing_section(t, verdicts.timing(t))
     lines = text.splitlines()
     x87 = next(line for line in lines if line.startswith("| 32-bit x87 |"))
     assert "| x87 |" in x87 and "| 1.92 |" in x87 and "| yes |" in x87
@@ -166,6 +169,7 @@ def test_the_timing_section_renders_with_and_without_configurations():
     assert "`32-bit SSE2` could not be built here" in verdict
     assert "5000 calls per method" in text
 
-    none = report._timing_section({**old, "configurations": rows[:2]})
+    t = {**old, "configurations": rows[:2]}
+    none = report._timing_section(t, verdicts.timing(t))
     assert "none of the 2 configurations built gives 2 ± 0.3" in none
     assert f"{old['calls']} calls per method each" in none          # no configuration_calls: the headline's

@@ -42,8 +42,7 @@ from .jax_scope import in_x64
 from .sampling import sample
 from .toolchain import BASELINE_FLAGS
 
-__all__ = ["PARAMETER_SETS", "CONFIGURATIONS", "TIMING_TOLERANCE", "parameters", "ratio_agrees",
-           "compiled_listing", "compiled_configurations", "scalar_solvers", "scalar_loop", "batched", "timing"]
+__all__ = ["PARAMETER_SETS", "CONFIGURATIONS", "parameters", "compiled_listing", "compiled_configurations", "scalar_solvers", "scalar_loop", "batched", "timing"]
 
 PARAMETER_SETS = 1000
 
@@ -67,16 +66,6 @@ CONFIGURATIONS = (
     ("32-bit SSE2", ("-O2", "-m32", "-msse2", "-mfpmath=sse")),
 )
 
-#: The timing ratio agrees when within this much of the paper's (the rule of
-#: REPORT's timing verdict; here so that timing need not import report).
-TIMING_TOLERANCE = 0.3
-
-
-def ratio_agrees(ratio, paper=PAPER["analytic_over_newton"]):
-    """The analytic / Newton time ratio agrees within :data:`TIMING_TOLERANCE` of the paper's."""
-    return abs(ratio - paper) <= TIMING_TOLERANCE
-
-
 def compiled_listing(calls, seed=0):
     """ns per call of the paper's Newton and analytic inverse, compiled C++ loops.
 
@@ -97,7 +86,7 @@ def compiled_configurations(calls, seed=0, progress=False, configurations=CONFIG
 
     One row per configuration: its ``name`` and ``flags`` (each also with
     -std=c++11), ``newton_ns_per_call``, ``analytic_ns_per_call``,
-    ``analytic_over_newton`` and ``agrees`` (:func:`ratio_agrees`), the
+    ``analytic_over_newton`` (its verdict is :func:`pchip.study.verdicts.timing`'s), the
     ``floating_point`` unit of its arithmetic (:func:`pchip.study.toolchain.floating_point`), and
     ``eval_max_abs_diff`` (newton, analytic) of its answers on the timed
     parameter sets from the -O2 build's.  A configuration that cannot be built
@@ -133,7 +122,7 @@ def compiled_configurations(calls, seed=0, progress=False, configurations=CONFIG
             newton_ns, analytic_ns, _ = toolchain.run_listing(exe, "time", params, calls)
             ratio = float(analytic_ns) / float(newton_ns)
             rows.append({**row, "newton_ns_per_call": float(newton_ns), "analytic_ns_per_call": float(analytic_ns),
-                         "analytic_over_newton": ratio, "agrees": bool(ratio_agrees(ratio)),
+                         "analytic_over_newton": ratio,
                          "floating_point": toolchain.floating_point(folder, flags, cxx)})
         baseline = [k for k, (_, flags) in enumerate(configurations) if flags == BASELINE_FLAGS and k in answers]
         if baseline:

@@ -28,7 +28,7 @@ from .experiments import PAPER
 
 __all__ = ["ROOT_TOLERANCE", "T3_TOLERANCE", "TIMING_TOLERANCE", "ENRICHMENT", "COUNTS", "COUNT_RULE", "TRAITS",
            "count_verdict", "group_status", "roots_agree", "timing_agrees", "hypothesis_verdict",
-           "ranked_hypotheses", "fig4_answer", "failing_solvers", "over_represented", "portable", "machine"]
+           "ranked_hypotheses", "fig4_answer", "failing_solvers", "over_represented", "solvers_in_use", "portable", "timing", "machine"]
 
 #: Root-selection percentages agree within the rounding of the paper's
 #: printed values: t1 and t2 are integers (4 / 96, 44 / 56), t3 has one
@@ -154,7 +154,9 @@ def _hypotheses(hyps):
     }
 
 
-def _solvers(rows):
+def solvers_in_use(rows):
+    """The solvers-in-use verdicts on {set: {solver: row}}: always correctly rounded, always within
+    1 ulp (and not always correctly rounded), failing."""
     sets = list(rows)
     names = [n for n in rows[sets[0]] if not n.startswith("floor")]
     always = [n for n in names if all(rows[s][n]["correctly_rounded_pct"] == 100.0 for s in sets)]
@@ -195,23 +197,27 @@ def portable(results):
         "error_split": {d: {m: over_represented(s, m) for m in ("analytic", "newton")}
                         for d, s in results["error_split"].items()},
         "fig4_base": {"hits": hits, "closest": closest},
-        "solvers_in_use": _solvers(results["solvers_in_use"]["portable"]),
+        "solvers_in_use": solvers_in_use(results["solvers_in_use"]["portable"]),
         "unexplained": unexplained,
     }
+
+
+def timing(t):
+    """The timing verdicts: the headline ratio, and each compiler configuration built (None without them)."""
+    configurations = t.get("configurations")
+    return {"agrees": timing_agrees(t["analytic_over_newton"]),
+            "configurations": None if configurations is None else
+            {c["name"]: timing_agrees(c["analytic_over_newton"]) for c in configurations if "missing" not in c}}
 
 
 def machine(results):
     """The verdicts on this machine's artefacts: the timing ratio, each compiler configuration,
     the platform hypotheses, and the LAPACK solvers' failures."""
-    t = results["timing"]
-    configurations = t.get("configurations")
     hyps = _hypotheses(results["machine"]["hypotheses"])
     rs = results["machine"]["platform_libm"]["root_selection"]
     return {
         "root_selection": {d: roots_agree(rs[d], PAPER["root_selection"][d]) for d in rs},
-        "timing": {"agrees": timing_agrees(t["analytic_over_newton"]),
-                   "configurations": None if configurations is None else
-                   {c["name"]: timing_agrees(c["analytic_over_newton"]) for c in configurations if "missing" not in c}},
+        "timing": timing(results["timing"]),
         "hypotheses": hyps,
         "solvers_in_use": {"failing": failing_solvers(results["solvers_in_use_machine"]["rows"])},
     }

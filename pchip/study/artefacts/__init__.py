@@ -7,18 +7,17 @@ writes exactly its outputs and returns their paths.  Figures and text are
 rendered from these files alone (:mod:`pchip.study.render`); every verdict
 is computed from them once (:mod:`pchip.study.verdicts`).
 
-==================  ========  ===============================================
-artefact            portable  what
-==================  ========  ===============================================
-root_selection      yes       which of Poly3's roots answers (Section III)
-robustness          yes       Eq. (26)'s counts above each threshold
-hypotheses          yes       the counts under each float64 hypothesis
-error_split         yes       eps split into forward rounding and solver error
-fig4_base           yes       the readings of Fig. 4's base
-solvers_in_use      yes       the solvers browsers and Blender use (+ LAPACK rows)
-machine             no        this machine's libm, x87 and float32 rows
-timing              no        the compiled listing, JAX and NumPy timings
-==================  ========  ===============================================
+Modules
+-------
+root_selection  portable: which of Poly3's roots answers (Section III)
+robustness      portable: Eq. (26)'s counts above each threshold
+hypotheses      portable: the counts under each float64 hypothesis
+error_split     portable: eps split into forward rounding and solver error (+ .npz arrays)
+fig4_base       portable: the readings of Fig. 4's base
+solvers_in_use  portable: the solvers browsers and Blender use (+ the machine's LAPACK rows)
+machine         this machine: its libm, x87 and float32 rows
+timing          this machine: the compiled listing, JAX and NumPy timings
+_store          how an artefact is stored and loaded (JSON record, deterministic NPZ)
 """
 from __future__ import annotations
 
