@@ -27,8 +27,8 @@ import numpy as np
 from .hermite import power_coefficients
 from .validation import check_order, real_array
 
-__all__ = ["PiecewisePolynomial", "from_hermite", "scipy_shape", "check_extrapolate", "horner",
-           "periodic_integral", "bisect_doubles", "MAX_ANTIDERIVATIVE_ORDER"]
+__all__ = ["PiecewisePolynomial", "from_cubics", "from_hermite", "scipy_shape", "check_extrapolate", "horner",
+           "periodic_integral", "bisect_doubles", "continued_roots", "MAX_ANTIDERIVATIVE_ORDER"]
 
 #: The largest ``nu`` an antiderivative takes: its degree grows by nu, and beyond
 #: this its coefficients (divided by (degree + 1)!) are below every double anyway.
@@ -101,6 +101,18 @@ def _shift(c, by):
     return np.stack(out[::-1], axis=0)
 
 
+def _negative(nu):
+    """A negative integer order (SciPy's derivative(-k) is antiderivative(k), and back)."""
+    return isinstance(nu, (int, np.integer)) and not isinstance(nu, (bool, np.bool_)) and nu < 0
+
+
+def _divided(values, h, times):
+    """``values`` divided by ``h`` ``times`` times, one rounding each (h^times may overflow alone)."""
+    for _ in range(times):
+        values = values / h
+    return values
+
+
 def _ordered(u):
     """int64 with the order of the doubles u (-0.0 and 0.0 alike)."""
     bits = np.asarray(u, dtype=np.float64).view(np.int64)
@@ -126,8 +138,73 @@ def bisect_doubles(before, lo, hi):
     return _from_ordered(a), _from_ordered(b)
 
 
+def continued_roots(c, knot, h, start, direction, end_value, targets):
+    """Where the polynomial p(t) = sum c[i] t^(degree - i), u = knot + h t, continued from t = start
+    in ``direction`` (+1 or -1), reaches each of ``targets`` before it first turns.
+
+    ``end_value`` is the curve's value at the start.  Returns u (an array like ``targets``): NaN
+    where the branch turns first or leaves the other way, +-inf where the u is beyond the
+    doubles (or a target is the branch's infinite limit).  Each u is the nearer of the two
+    adjacent doubles around the root, by halving the doubles' bit patterns.
+    """
+    c = np.asarray(c, dtype=float)
+    targets = np.asarray(targets, dtype=float)
+    out = np.full(targets.shape, np.nan)
+
+    def p(u):
+        with np.errstate(over="ignore", invalid="ignore"):
+            return horner(c, (np.asarray(u, dtype=float) - knot) / h)
+    derivatives = [c]
+    while derivatives[-1].size > 1:
+        derivatives.append(_derive(derivatives[-1]))
+    leaving = 0.0                                    # the first non-zero derivative at the start decides
+    for order, d in enumerate(derivatives[1:], start=1):
+        value = float(horner(d, np.array(start)))
+        if value != 0.0:
+            leaving = math.copysign(1.0, value) * direction ** order
+            break
+    if leaving == 0.0:
+        return out
+    slope = np.trim_zeros(derivatives[1], "f") if len(derivatives) > 1 else np.zeros(1)
+    turns = []
+    for r in (np.roots(slope) if slope.size > 1 else []):
+        r = r.real if abs(r.imag) <= 1e-12 * (1.0 + abs(r.real)) else None
+        if r is None or not (r - start) * direction > 0:
+            continue
+        gap = 1e-7 * (1.0 + abs(r))
+        if float(horner(derivatives[1], np.array(r - gap))) * float(horner(derivatives[1], np.array(r + gap))) < 0:
+            turns.append(r)
+    biggest = direction * np.finfo(float).max
+    turn = knot + h * min(turns, key=lambda r: abs(r - start)) if turns else math.inf
+    far = turn if math.isfinite(turn) else biggest
+    end = knot + h * start
+    with np.errstate(invalid="ignore"):
+        toward = np.sign(targets - end_value)
+        reached = (p(far) - targets) * toward >= 0
+    going = (toward == leaving) & ~np.isnan(targets)
+    out[going & ~reached] = np.nan if math.isfinite(turn) else direction * math.inf
+    todo = going & reached
+    if np.any(todo):
+        tg, tw = targets[todo], toward[todo]
+
+        def short(u):                                # u has not yet reached its target, going outward
+            with np.errstate(invalid="ignore"):
+                return (p(u) - tg) * tw < 0
+        if direction > 0:
+            lo, hi = bisect_doubles(short, np.full(tg.shape, end), np.full(tg.shape, far))
+        else:
+            lo, hi = bisect_doubles(lambda u: ~short(u), np.full(tg.shape, far), np.full(tg.shape, end))
+        with np.errstate(invalid="ignore"):
+            out[todo] = np.where(np.abs(p(lo) - tg) <= np.abs(p(hi) - tg), lo, hi)
+    return out
+
+
 def periodic_integral(integral, a, b, start, end):
-    """SciPy's periodic integral over [a, b] from ``integral(a, b)`` on one period [start, end]."""
+    """SciPy's periodic integral over [a, b] from ``integral(a, b)`` on one period [start, end]
+    (NaN for an infinite bound, as SciPy's)."""
+    a, b, start, end = float(a), float(b), float(start), float(end)
+    if not (math.isfinite(a) and math.isfinite(b)):
+        return integral(math.nan, math.nan)
     if b < a:
         return -periodic_integral(integral, b, a, start, end)
     period = end - start
@@ -147,8 +224,14 @@ class PiecewisePolynomial:
     and :func:`from_hermite`; called as SciPy's ``PPoly``: ``p(u, nu=0, extrapolate=None)``.
     """
 
-    def __init__(self, c, x, outer, extrapolate=True, trailing=None, axis=0):
+    def __init__(self, c, x, outer, extrapolate=True, trailing=None, axis=0, per_h=0, exp2=0):
         self._t = np.asarray(c, dtype=float)          # (degree + 1, pieces, d), in t = (u - x_k) / h_k
+        # A derivative's values are the t-form's divided by h_k this many times, after evaluation:
+        # dividing the coefficients instead would overflow them where the values are still finite.
+        self._per_h = per_h
+        # ... and all of them times 2^exp2 (exact): an antiderivative keeps its coefficients near the
+        # values' scale, where times h_k they would overflow (knot steps near 1e300).
+        self._exp2 = exp2
         self.x = np.asarray(x, dtype=float)
         self._h = np.diff(self.x)
         self._outer = outer                           # {True: (left, right), "hold": (left, right)}
@@ -162,7 +245,8 @@ class PiecewisePolynomial:
         degree = self._t.shape[0] - 1
         powers = np.arange(degree, -1, -1)[:, None, None]
         with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
-            out = self._t / self._h[None, :, None] ** powers
+            out = np.ldexp(_divided(self._t / self._h[None, :, None] ** powers, self._h[None, :, None], self._per_h),
+                           self._exp2)
         return out[..., 0] if self._trailing is None else out.reshape(out.shape[:2] + self._trailing)
 
     @property
@@ -191,17 +275,20 @@ class PiecewisePolynomial:
         """The values at u, of shape u.shape + (d,)."""
         x, c = self.x, self._t
         if mode == "periodic":
-            u = x[0] + np.mod(u - x[0], x[-1] - x[0])
+            with np.errstate(invalid="ignore"):       # +-inf wraps to NaN, as SciPy's
+                u = x[0] + np.mod(u - x[0], x[-1] - x[0])
         k = np.clip(np.searchsorted(x, u, side="right") - 1, 0, x.size - 2)
+        n, h = self._per_h, self._h
         with np.errstate(over="ignore", invalid="ignore"):
-            out = horner(c[:, k], ((u - x[k]) / self._h[k])[..., None])
+            out = _divided(horner(c[:, k], ((u - x[k]) / h[k])[..., None]), h[k][..., None], n)
             below, above = (u < x[0])[..., None], (u > x[-1])[..., None]
             if mode is False:
                 out = np.where(below | above, np.nan, out)
             elif mode in (True, "hold"):
                 left, right = (o.reshape(o.shape[:1] + (1,) * u.ndim + o.shape[1:]) for o in self._outer[mode])
-                out = np.where(below, horner(left, ((u - x[0]) / self._h[0])[..., None]), out)
-                out = np.where(above, horner(right, ((u - x[-1]) / self._h[-1])[..., None]), out)
+                out = np.where(below, _divided(horner(left, ((u - x[0]) / h[0])[..., None]), h[0], n), out)
+                out = np.where(above, _divided(horner(right, ((u - x[-1]) / h[-1])[..., None]), h[-1], n), out)
+            out = np.ldexp(out, self._exp2) if self._exp2 else out
         return np.where(np.isnan(u)[..., None], np.nan, out)
 
     def _shaped(self, out, x_ndim):
@@ -209,45 +296,60 @@ class PiecewisePolynomial:
             return out[..., 0]
         return scipy_shape(out, x_ndim, self._trailing, self.axis)
 
-    def _like(self, c, outer, extrapolate=None):
+    def _like(self, c, outer, extrapolate=None, per_h=0, exp2=None):
         return PiecewisePolynomial(c, self.x, outer, self.extrapolate if extrapolate is None else extrapolate,
-                                   self._trailing, self.axis)
+                                   self._trailing, self.axis, per_h, self._exp2 if exp2 is None else exp2)
 
     def derivative(self, nu=1):
-        """The ``nu``-th derivative, a piecewise polynomial of degree ``nu`` lower (at least 0)."""
+        """The ``nu``-th derivative, a piecewise polynomial of degree ``nu`` lower (at least 0);
+        a negative ``nu`` is the antiderivative of order -nu, as SciPy's."""
+        if _negative(nu):
+            return self.antiderivative(-nu)
         nu = check_order(nu)
         c, outer = self._t, dict(self._outer)
-        h0, h1 = self._h[0], self._h[-1]
-        for _ in range(min(nu, c.shape[0])):          # beyond the degree every derivative is 0
-            c = _derive(c) / self._h[None, :, None]
-            outer = {mode: (_derive(left) / h0, _derive(right) / h1) for mode, (left, right) in outer.items()}
-        return self._like(c, outer)
+        steps = min(nu, c.shape[0])                   # beyond the degree every derivative is 0
+        for _ in range(steps):
+            c = _derive(c)
+            outer = {mode: (_derive(left), _derive(right)) for mode, (left, right) in outer.items()}
+        return self._like(c, outer, per_h=self._per_h + steps)
 
     def antiderivative(self, nu=1):
         """The ``nu``-th antiderivative, 0 at the first breakpoint, continuous everywhere.
 
-        As SciPy's, a periodic curve's antiderivative does not extrapolate (it is not periodic).
+        As SciPy's, a periodic curve's antiderivative does not extrapolate (it is not periodic), and a
+        negative ``nu`` is the derivative of order -nu.
         """
+        if _negative(nu):
+            return self.derivative(-nu)
         nu = check_order(nu)
         if nu > MAX_ANTIDERIVATIVE_ORDER:
             raise ValueError(f"nu must be at most {MAX_ANTIDERIVATIVE_ORDER} for an antiderivative "
                              f"(its degree grows by nu), got {nu}")
-        c, outer = self._t, dict(self._outer)
-        h = self._h[None, :, None]
-        h0, h1 = self._h[0], self._h[-1]
+        # Steps as multiples of 2^e, e the largest step's exponent: the factors 2^e go to exp2.
+        e = int(np.frexp(np.max(self._h))[1])
+        steps = np.ldexp(self._h, -e)
+        h = steps[None, :, None]
+        h0, h1 = steps[0], steps[-1]
+        exp2 = self._exp2 - e * self._per_h
+        with np.errstate(over="ignore", under="ignore", invalid="ignore"):   # the derivatives' divisions, now
+            c = _divided(self._t, h, self._per_h)
+            outer = {mode: (_divided(left, h0, self._per_h), _divided(right, h1, self._per_h))
+                     for mode, (left, right) in self._outer.items()}
         for _ in range(nu):
-            c = _integrate(c, np.zeros(c.shape[1:])) * h
-            ends = np.sum(c, axis=0)                            # each piece's integral over itself (t = 1)
-            start = np.concatenate([np.zeros((1,) + ends.shape[1:]), np.cumsum(ends, axis=0)[:-1]])
-            c[-1] = start
-            total = start[-1] + ends[-1]
-            new = {}
-            for mode, (left, right) in outer.items():
-                right = _integrate(right, np.zeros(right.shape[1:])) * h1
-                right[-1] = total
-                new[mode] = (_integrate(left, np.zeros(left.shape[1:])) * h0, right)
-            outer = new
-        return self._like(c, outer, False if self.extrapolate == "periodic" else None)
+            with np.errstate(over="ignore", invalid="ignore"):
+                c = _integrate(c, np.zeros(c.shape[1:])) * h
+                ends = np.sum(c, axis=0)                        # each piece's integral over itself (t = 1)
+                start = np.concatenate([np.zeros((1,) + ends.shape[1:]), np.cumsum(ends, axis=0)[:-1]])
+                c[-1] = start
+                total = start[-1] + ends[-1]
+                new = {}
+                for mode, (left, right) in outer.items():
+                    right = _integrate(right, np.zeros(right.shape[1:])) * h1
+                    right[-1] = total
+                    new[mode] = (_integrate(left, np.zeros(left.shape[1:])) * h0, right)
+                outer = new
+            exp2 += e
+        return self._like(c, outer, False if self.extrapolate == "periodic" else None, exp2=exp2)
 
     def integrate(self, a, b, extrapolate=None):
         """The integral over [a, b] (b < a gives the negative), as SciPy's ``PPoly.integrate``."""
@@ -259,7 +361,8 @@ class PiecewisePolynomial:
 
     def _integral(self, a, b, mode):
         if math.isnan(a) or math.isnan(b) or a == b:
-            out = np.full((1,) + self._t.shape[2:], np.nan if a != b else 0.0)
+            # an empty interval is 0; inf to inf is NaN, as SciPy's (inf - inf)
+            out = np.full((1,) + self._t.shape[2:], 0.0 if a == b and math.isfinite(a) else np.nan)
         else:
             primitive = self.antiderivative()
             ends = [primitive._t_values(np.array([v]), mode) for v in (a, b)]
@@ -268,10 +371,16 @@ class PiecewisePolynomial:
         out = self._shaped(out, 1)
         return float(out[0]) if out.ndim == 1 else np.take(out, 0, axis=self.axis)
 
-    def inverse(self, y):
-        """The u with curve(u) = y on a monotone scalar curve, inside the breakpoints: y beyond
-        the curve's range gives the nearer end, NaN gives NaN; otherwise the nearer of the two
-        adjacent doubles around the root, found by halving the doubles' bit patterns."""
+    def inverse(self, y, extrapolate=None):
+        """The u with curve(u) = y on a monotone scalar curve; NaN gives NaN.
+
+        Inside the curve's range, the nearer of the two adjacent doubles around the root, found
+        by halving the doubles' bit patterns.  Beyond it, as ``extrapolate`` says (default the
+        curve's): "hold" gives the nearer breakpoint, True the root on the continued end piece's
+        monotone branch (NaN where it turns first, +-inf beyond the doubles), False and
+        "periodic" NaN.
+        """
+        mode = self._mode(extrapolate)
         if self._t.shape[2] != 1 or self._trailing is not None:
             raise ValueError("inverse needs a scalar curve (one value per u)")
         y = real_array("y", y)
@@ -293,6 +402,22 @@ class PiecewisePolynomial:
             f_hi = np.abs(sign * np.asarray(self._evaluate(hi, "hold")) - target)
         out = np.where(f_lo <= f_hi, lo, hi)
         out = np.where(clamped_low, self.x[0], np.where(clamped_high, self.x[-1], out))
+        beyond = (target < sign * first) | (target > sign * last)
+        if mode is True and np.any(beyond):
+            out = np.array(out, dtype=float)
+            e = self._exp2
+            for low_end in (True, False):
+                pick = beyond & ((target < sign * first) if low_end else (target > sign * last))
+                if not np.any(pick):
+                    continue
+                piece, knot, h, direction = ((self._outer[True][0], self.x[0], self._h[0], -1.0) if (low_end == (sign > 0))
+                                             else (self._outer[True][1], self.x[-1], self._h[-1], 1.0))
+                # the outer piece's values in the curve's units (divisions by h and 2^exp2 applied)
+                coefficients = np.ldexp(_divided(piece[:, 0], h, self._per_h), e)
+                end_value = first if low_end else last
+                out[pick] = continued_roots(coefficients, knot, h, 0.0, direction, end_value, y[pick])
+        elif mode in (False, "periodic"):
+            out = np.where(beyond, np.nan, out)
         out = np.where(np.isnan(y), np.nan, out)
         return out if out.ndim else float(out)
 
@@ -320,12 +445,19 @@ def scalar_bound(name, value):
     return float(value)
 
 
-def from_hermite(knots, keys, m_left, m_right, extrapolate, trailing=None, axis=0):
-    """The piecewise polynomial of Hermite segments (end values ``keys``, tangents in t = (u - u_k) / h_k),
-    extrapolated as ``extrapolate`` says (its other outer forms kept for a per-call choice)."""
-    keys, m_left, m_right = (np.asarray(a, dtype=float).reshape(np.shape(a)[0], -1) for a in (keys, m_left, m_right))
-    x1 = keys[:-1]
-    c2, c3 = power_coefficients(x1, keys[1:], m_left, m_right)
-    c = np.stack([c3, c2, m_left, x1])
+def from_cubics(knots, cubics, keys, extrapolate, trailing=None, axis=0):
+    """The piecewise polynomial of cubics in t = (u - u_k) / h_k (``cubics``: (4, pieces[, d]), highest
+    degree first) through ``keys``, extrapolated as ``extrapolate`` says (its other outer forms kept
+    for a per-call choice)."""
+    c = np.asarray(cubics, dtype=float)
+    c = c.reshape(c.shape[:2] + (-1,)) if c.ndim == 2 else c.reshape(c.shape[:2] + (math.prod(c.shape[2:]),))
+    keys = np.asarray(keys, dtype=float).reshape(np.shape(keys)[0], -1)
     outer = {True: (c[:, 0], _shift(c[:, -1], 1.0)), "hold": (keys[:1], keys[-1:])}
     return PiecewisePolynomial(c, knots, outer, extrapolate, trailing, axis)
+
+
+def from_hermite(knots, keys, m_left, m_right, extrapolate, trailing=None, axis=0):
+    """The piecewise polynomial of Hermite segments (end values ``keys``, tangents in t = (u - u_k) / h_k)."""
+    keys, m_left, m_right = (np.asarray(a, dtype=float).reshape(np.shape(a)[0], -1) for a in (keys, m_left, m_right))
+    c2, c3 = power_coefficients(keys[:-1], keys[1:], m_left, m_right)
+    return from_cubics(knots, np.stack([c3, c2, m_left, keys[:-1]]), keys, extrapolate, trailing, axis)

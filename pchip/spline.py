@@ -59,7 +59,7 @@ from numpy.typing import ArrayLike
 from .backend import NUMPY
 from .hermite import PAPER_EPS, TANGENT_RULES, hermite, power_coefficients, power_coefficients_rounded
 from ._core import compiled, tangents
-from .polynomial_curve import (bisect_doubles, check_extrapolate, from_hermite, horner, periodic_integral,
+from .polynomial_curve import (bisect_doubles, check_extrapolate, continued_roots, from_cubics, horner, periodic_integral,
                                scalar_bound, scipy_shape)
 from .piecewise import InverseTables, curve_inverse, curve_parameter, locate
 from .solver import DEFAULT_METHOD, check_method, solve_hermite
@@ -184,6 +184,9 @@ class Spline:
         self.tangents, self.ends, self.log = tangents, ends, log
         self._keys, self._m_left, self._m_right, self._h = keys, m_left, m_right, np.diff(knots)
         self._device_tables = self._piecewise = None
+        self._scipy_power = hasattr(self, "_power")   # from_scipy: the SciPy curve's own cubics
+        if not self._scipy_power:
+            self._power = None                        # the t-form cubics, (4, n - 1[, d]): built when first asked
         for array in (self.values, self.knots, self._keys, self._m_left, self._m_right, self._h):
             array.flags.writeable = False
         d = np.diff(keys, axis=0)
@@ -284,6 +287,11 @@ class Spline:
         noise = 64 * np.spacing(np.maximum(terms, np.finfo(float).tiny))
         m_right = np.where(np.abs(m_right) <= noise, 0.0, m_right)
         self = cls.__new__(cls)
+        with np.errstate(over="ignore", under="ignore"):
+            self._power = np.stack([((c[0] * h) * h) * h, (c[1] * h) * h, m_left, left])
+        if not np.all(np.isfinite(self._power)):
+            raise ValueError("curve's values overflow the double range between its knots")
+        self._power.flags.writeable = False
         extrapolate = check_extrapolate(getattr(curve, "extrapolate", True))
         self._finish(keys.copy(), x.copy(), False, "given", "given", False, keys.copy(), m_left, m_right,
                      extrapolate)
@@ -313,7 +321,8 @@ class Spline:
         mode = self._mode(extrapolate)
         lo, hi = self.knots[0], self.knots[-1]
         if mode == "periodic":
-            u = lo + np.mod(u - lo, hi - lo)
+            with np.errstate(invalid="ignore"):       # +-inf wraps to NaN, as SciPy's
+                u = lo + np.mod(u - lo, hi - lo)
         inside = (u >= lo) & (u <= hi)
         known = ~np.isnan(u)
         continued = ~inside & known if mode is True else np.zeros(u.shape, bool)
@@ -332,15 +341,14 @@ class Spline:
             if nu == 0 or self.log:
                 out = hermite(x1, x2, m1, m2, t)
                 if np.any(continued):         # beyond the knots the power form: its limits, not inf - inf
-                    c2, c3 = power_coefficients(x1, x2, m1, m2)
-                    out = np.where(continued, horner(np.stack(np.broadcast_arrays(c3, c2, m1, x1)), t), out)
+                    out = np.where(continued, horner(self._cubics()[:, k], t), out)
             if self.log and nu == 0:
                 # exp(log(v)) may miss v by an ulp: at a key, return the key itself.
                 out = np.where(t == 0, self.values[k], np.where(t == 1, self.values[k + 1], np.exp(out)))
             elif nu > 3 and not self.log:
                 out = np.zeros(np.broadcast_shapes(t.shape, x1.shape))
             elif nu > 0:
-                p = _power_derivatives(x1, x2, m1, m2, t, h)
+                p = _power_derivatives(self._cubics()[:, k], t, h)
                 if self.log:
                     value = np.exp(out)
                     out = np.where(value == 0.0, 0.0, _exp_derivative(value, p, nu))   # exp(P) -> 0 wins
@@ -358,7 +366,10 @@ class Spline:
 
     def derivative(self, nu=1):
         """The ``nu``-th derivative in u as a :class:`~pchip.polynomial_curve.PiecewisePolynomial`
-        (extrapolated as this curve is); for LPCHIP, a curve that evaluates this one's derivatives."""
+        (extrapolated as this curve is); for LPCHIP, a curve that evaluates this one's derivatives
+        (up to ``nu = 3``).  A negative ``nu`` is the antiderivative of order -nu, as SciPy's."""
+        if _negative_order(nu):
+            return self.antiderivative(-nu)
         nu = check_order(nu)
         if self.log:
             return _LogDerivative(self, nu)
@@ -366,16 +377,35 @@ class Spline:
 
     def antiderivative(self, nu=1):
         """The ``nu``-th antiderivative (0 at the first knot), a piecewise polynomial; that of a
-        positive curve is monotone and has an inverse."""
+        positive curve is monotone and has an inverse.  A negative ``nu`` is the derivative of
+        order -nu, as SciPy's."""
+        if _negative_order(nu):
+            return self.derivative(-nu)
         nu = check_order(nu)
         if self.log:
             raise ValueError("an LPCHIP curve has no antiderivative in closed form: use integrate(a, b)")
         return self._polynomial().antiderivative(nu)
 
+    def _cubics(self):
+        """Every segment's cubic in t, highest degree first: (c3, c2, m1, x1), shape (4, n - 1[, d]).
+
+        From the keys and tangents (Eq. 9), or, for :meth:`from_scipy`, from the SciPy curve's own
+        coefficients times powers of h, so that a piece of lower degree keeps its exact zeros
+        (extrapolated far away, t^3 would magnify their rounding)."""
+        if self._power is None:
+            keys = self._keys
+            c2, c3 = power_coefficients(keys[:-1], keys[1:], self._m_left, self._m_right)
+            self._power = np.stack([c3, c2, self._m_left, keys[:-1]])
+            self._power.flags.writeable = False
+        return self._power
+
+    def _cubic_at(self, k):
+        return self._cubics()[:, k]
+
     def _polynomial(self):
         if self._piecewise is None:                 # built once: the curve does not change
-            self._piecewise = from_hermite(self.knots, self._keys, self._m_left, self._m_right, self.extrapolate,
-                                           self._trailing, self.axis)
+            self._piecewise = from_cubics(self.knots, self._cubics(), self._keys, self.extrapolate,
+                                          self._trailing, self.axis)
         return self._piecewise
 
     def _mode(self, extrapolate):
@@ -405,8 +435,9 @@ class Spline:
             return -self._integral(b, a, mode)
         width = self._keys.shape[1:]
         lo, hi = float(self.knots[0]), float(self.knots[-1])
-        parts = []
-        if math.isnan(a) or math.isnan(b) or (mode is False and (a < lo or b > hi)):
+        parts = [np.zeros(width)]                    # an empty interval: 0
+        if math.isnan(a) or math.isnan(b) or (mode is False and (a < lo or b > hi)) \
+                or (a == b and not math.isfinite(a)):    # inf to inf: NaN, as SciPy's
             parts.append(np.full(width, np.nan))
         elif a < b:
             if a < lo:                               # left of the knots
@@ -420,8 +451,11 @@ class Spline:
                 k1 = int(self._segment(np.array(b_in)))
                 if b_in == self.knots[k1] and k1 > k0:
                     k1 -= 1
-                for k in range(k0, k1 + 1):
+                whole = [k for k in range(k0, k1 + 1) if a_in <= self.knots[k] and self.knots[k + 1] <= b_in]
+                for k in sorted({k0, k1} - set(whole)):
                     parts.append(self._piece(k, max(a_in, float(self.knots[k])), min(b_in, float(self.knots[k + 1]))))
+                if whole:
+                    parts.extend(self._whole_pieces(np.arange(whole[0], whole[-1] + 1)))
         parts = np.array(parts, dtype=float).reshape((len(parts),) + width)
         out = np.array([_sum(column) for column in parts.reshape(len(parts), -1).T]).reshape(width)
         out = self._shaped(out, 0)
@@ -430,22 +464,33 @@ class Spline:
     def _held(self, end, a, b):
         """The integral over [a, b] outside the knots of the held end value (0 for a zero key, even to inf)."""
         value = self.values[end]
-        with np.errstate(invalid="ignore"):
+        with np.errstate(invalid="ignore", over="ignore"):
             return np.where(value == 0.0, 0.0, value * (b - a))
+
+    def _whole_pieces(self, ks):
+        """The integrals over the whole segments ``ks`` at once, shape (len(ks),) + the values' trailing shape."""
+        x1, x2, m1, m2 = (v[ks] for v in (self._keys, self._keys[1:], self._m_left, self._m_right))
+        h = _columns(self._h[ks], x1)
+        with np.errstate(over="ignore", invalid="ignore"):
+            if self.log:
+                return h * _exp_cubic_integrals_whole(x1, x2, m1, m2, self._cubics()[:, ks])
+            mean = np.where(np.isfinite(x1 + x2), (x1 + x2) / 2.0, x1 / 2.0 + x2 / 2.0)
+            return h * (mean + np.where(np.isfinite(m1 - m2), (m1 - m2) / 12.0, m1 / 12.0 - m2 / 12.0))
 
     def _piece(self, k, a, b):
         """The integral over [a, b] of segment k's cubic (continued beyond the segment where asked)."""
         x1, x2, m1, m2 = (v[k] for v in (self._keys, self._keys[1:], self._m_left, self._m_right))
         h = float(self._h[k])
         ta, tb = ((v - float(self.knots[k])) / h for v in (a, b))
-        if self.log:
-            return h * np.array([_exp_cubic_integral(*args, ta, tb)
-                                 for args in zip(*(np.ravel(v) for v in (x1, x2, m1, m2)))]).reshape(np.shape(x1))
-        if ta == 0.0 and tb == 1.0:
-            return h * ((x1 + x2) / 2.0 + (m1 - m2) / 12.0)
-        c2, c3 = power_coefficients(x1, x2, m1, m2)
-        primitive = np.stack(np.broadcast_arrays(c3 / 4.0, c2 / 3.0, m1 / 2.0, x1, np.zeros_like(x1)))
         with np.errstate(over="ignore", invalid="ignore"):
+            if self.log:
+                return h * np.array([_exp_cubic_integral(*args, ta, tb)
+                                     for args in zip(*(np.ravel(v) for v in (x1, x2, m1, m2)))]).reshape(np.shape(x1))
+            if ta == 0.0 and tb == 1.0:              # halves first: x1 + x2 may overflow where the mean does not
+                mean = np.where(np.isfinite(x1 + x2), (x1 + x2) / 2.0, x1 / 2.0 + x2 / 2.0)
+                return h * (mean + np.where(np.isfinite(m1 - m2), (m1 - m2) / 12.0, m1 / 12.0 - m2 / 12.0))
+            primitive = np.stack(np.broadcast_arrays(*(self._cubic_at(k) / np.array([4.0, 3.0, 2.0, 1.0]).reshape(
+                (4,) + (1,) * np.ndim(x1))), np.zeros_like(x1)))
             return h * (horner(primitive, tb) - horner(primitive, ta))
 
     def is_monotone(self):
@@ -539,7 +584,7 @@ class Spline:
         if not np.any(beyond):
             return u
         u = np.array(u, dtype=float)
-        u[beyond] = [self._continued_root(float(v)) for v in y[beyond]] if mode is True else np.nan
+        u[beyond] = self._continued_roots(y[beyond]) if mode is True else np.nan
         return u if u.ndim else float(u)
 
     def _beyond(self, y, xp):
@@ -547,66 +592,31 @@ class Spline:
         lo, hi = sorted((float(self.values[0]), float(self.values[-1])))
         return (y < lo) | (y > hi)
 
-    def _continued_root(self, y):
-        """The u beyond the knots where the continued end cubic reaches y, on its monotone branch from
-        the end knot to its first turn: NaN where it turns first (or goes the other way), +-inf where
-        that u is beyond the doubles or y is the branch's infinite limit."""
-        if self.log and not y > 0:
-            return math.nan                          # below every value of exp(PCHIP)
-        target = math.log(y) if self.log else y
+    def _continued_roots(self, y):
+        """The u beyond the knots where the continued end cubic reaches each y (beyond the range),
+        on its monotone branch from the end knot to its first turn
+        (:func:`pchip.polynomial_curve.continued_roots`)."""
+        y = np.asarray(y, dtype=float)
+        out = np.full(y.shape, np.nan)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            target = np.where(y > 0, np.log(np.where(y > 0, y, 1.0)), np.nan) if self.log else y
         keys = self._keys
-        right = (target > keys[-1]) == (keys[-1] >= keys[0])
-        k = self.knots.size - 2 if right else 0
-        x1, x2, m1, m2 = (float(a[k]) for a in (keys, keys[1:], self._m_left, self._m_right))
-        c2, c3 = power_coefficients_rounded(x1, x2, m1, m2)
-        cubic = np.array([c3, c2, m1, x1])
-        knot, h = float(self.knots[k]), float(self._h[k])
-        direction, start = (1.0, 1.0) if right else (-1.0, 0.0)
-        end_key = x2 if right else x1
-        toward = math.copysign(1.0, target - end_key)
-
-        def p(u):
-            with np.errstate(over="ignore", invalid="ignore"):
-                return horner(cubic, (np.asarray(u, dtype=float) - knot) / h)
-        # Which way the cubic leaves the end: the first non-zero derivative there decides.
-        derivatives = [cubic]
-        for _ in range(3):
-            derivatives.append(derivatives[-1][:-1] * np.arange(derivatives[-1].size - 1, 0, -1))
-        leaving = 0.0
-        for order, d in enumerate(derivatives[1:], start=1):
-            value = float(horner(d, np.array(start)))
-            if value != 0.0:
-                leaving = math.copysign(1.0, value) * direction ** order
-                break
-        if leaving != toward:
-            return math.nan                          # flat, or bending back into the range at once
-        slope = np.trim_zeros(derivatives[1], "f")
-        turns = []
-        for r in (np.roots(slope) if slope.size > 1 else []):
-            r = r.real if abs(r.imag) <= 1e-12 * (1.0 + abs(r.real)) else None
-            if r is None or not (r - start) * direction > 0:
+        increasing = keys[-1] >= keys[0]
+        right = (target > keys[-1]) == increasing
+        for side in (True, False):
+            pick = (right == side) & ~np.isnan(target)
+            if not np.any(pick):
                 continue
-            gap = 1e-7 * (1.0 + abs(r))
-            if float(horner(derivatives[1], np.array(r - gap))) * float(horner(derivatives[1], np.array(r + gap))) < 0:
-                turns.append(r)
-        biggest = direction * np.finfo(float).max
-        far = knot + h * min(turns, key=lambda r: abs(r - start)) if turns else biggest
-        far = biggest if not math.isfinite(far) else far
-        reached = (float(p(far)) - target) * toward >= 0
-        if not reached:
-            if turns and math.isfinite(knot + h * min(turns, key=lambda r: abs(r - start))):
-                return math.nan                      # the cubic turns before it reaches y
-            return direction * math.inf              # it reaches y beyond the largest double (or at its limit)
-        end = float(self.knots[-1] if right else self.knots[0])
-
-        def short(u):                                # u has not yet reached y, going outward
-            return (p(u) - target) * toward < 0
-        if right:
-            lo, hi = bisect_doubles(short, np.array(end), np.array(far))
-        else:
-            lo, hi = bisect_doubles(lambda u: ~short(u), np.array(far), np.array(end))
-        lo, hi = float(lo), float(hi)
-        return lo if abs(float(p(lo)) - target) <= abs(float(p(hi)) - target) else hi
+            k = self.knots.size - 2 if side else 0
+            if self._scipy_power:
+                cubic = self._cubics()[:, k]
+            else:                                    # each coefficient the double nearest the exact one
+                x1, x2, m1, m2 = (float(a[k]) for a in (keys, keys[1:], self._m_left, self._m_right))
+                c2, c3 = power_coefficients_rounded(x1, x2, m1, m2)
+                cubic = np.array([c3, c2, m1, x1])
+            out[pick] = continued_roots(cubic, float(self.knots[k]), float(self._h[k]), 1.0 if side else 0.0,
+                                        1.0 if side else -1.0, float(keys[-1] if side else keys[0]), target[pick])
+        return out
 
     def _inverse_held(self, y, method, backend):
         if backend == "jax":
@@ -679,10 +689,20 @@ class Spline:
 
 
 class _LogDerivative:
-    """The ``nu``-th derivative of an LPCHIP curve, exp(PCHIP(log v)), by the chain rule."""
+    """The ``nu``-th derivative of an LPCHIP curve, exp(PCHIP(log v)), by the chain rule (nu <= 3).
+
+    Its integral over [a, b] is the curve's derivative of order nu - 1 at b minus at a (exact);
+    its antiderivatives go back down to the curve itself.
+    """
 
     def __init__(self, curve, nu):
+        if nu > 3:
+            raise ValueError(f"LPCHIP derivatives are given up to nu = 3, got nu = {nu}")
         self._curve, self._nu = curve, nu
+
+    @property
+    def extrapolate(self):
+        return self._curve.extrapolate
 
     def __repr__(self):
         return f"derivative {self._nu} of {self._curve!r}"
@@ -691,7 +711,29 @@ class _LogDerivative:
         return self._curve(u, nu=self._nu + check_order(nu), extrapolate=extrapolate)
 
     def derivative(self, nu=1):
+        if _negative_order(nu):
+            return self.antiderivative(-nu)
         return _LogDerivative(self._curve, self._nu + check_order(nu))
+
+    def antiderivative(self, nu=1):
+        if _negative_order(nu):
+            return self.derivative(-nu)
+        nu = check_order(nu)
+        if nu > self._nu:
+            raise ValueError("an LPCHIP curve has no antiderivative in closed form: use integrate(a, b)")
+        return self._curve if nu == self._nu else _LogDerivative(self._curve, self._nu - nu)
+
+    def integrate(self, a, b, extrapolate=None):
+        """The integral over [a, b]: the curve's derivative of order nu - 1 at b minus at a."""
+        a, b = (scalar_bound(name, v) for name, v in (("a", a), ("b", b)))
+        with np.errstate(invalid="ignore"):
+            return self._curve(b, nu=self._nu - 1, extrapolate=extrapolate) - \
+                self._curve(a, nu=self._nu - 1, extrapolate=extrapolate)
+
+
+def _negative_order(nu):
+    """A negative integer order (SciPy's derivative(-k) is antiderivative(k), and back)."""
+    return isinstance(nu, (int, np.integer)) and not isinstance(nu, (bool, np.bool_)) and nu < 0
 
 
 def _keys_first(values, axis):
@@ -711,10 +753,11 @@ def _keys_first(values, axis):
     return np.ascontiguousarray(moved.reshape(moved.shape[0], math.prod(trailing))), trailing, axis
 
 
-def _power_derivatives(x1, x2, m1, m2, t, h):
-    """The first three derivatives in u of the segment's cubic at t, u = u_k + h t (their limits at t = +-inf)."""
-    c2, c3 = power_coefficients(x1, x2, m1, m2)
-    first = horner(np.stack(np.broadcast_arrays(3.0 * c3, 2.0 * c2, m1)), t) / h
+def _power_derivatives(cubic, t, h):
+    """The first three derivatives in u of the cubic (c3, c2, c1, c0) in t at t, u = u_k + h t
+    (their limits at t = +-inf)."""
+    c3, c2, c1 = cubic[0], cubic[1], cubic[2]
+    first = horner(np.stack(np.broadcast_arrays(3.0 * c3, 2.0 * c2, c1)), t) / h
     second = horner(np.stack(np.broadcast_arrays(6.0 * c3, 2.0 * c2)), t) / h / h
     third = 6.0 * c3 / h / h / h * np.ones_like(t)
     return [first, second, third]
@@ -799,6 +842,53 @@ def _exp_cubic_integral(x1, x2, m1, m2, ta, tb):
     scale = min(max(top, -700.0), 700.0)            # exp(top) in two factors: neither over- nor underflows early
     with np.errstate(over="ignore", under="ignore"):
         return float(np.exp(top - scale) * total * np.exp(scale))
+
+
+#: Whole LPCHIP segments needing more equal pieces than this go through :func:`_exp_cubic_integral`.
+_MOST_EVEN_PIECES = 256
+
+
+def _exp_cubic_integrals_whole(x1, x2, m1, m2, cubics):
+    """The integrals of exp(P(t)) over t in [0, 1] for many cubics at once ((4, k[, d]): c3, c2, c1, c0).
+
+    As :func:`_exp_cubic_integral` on one: equal pieces over which P changes by at most about 1/2
+    (from P's steepest slope on [0, 1]), 20-point Gauss-Legendre on each, scaled by exp(-max P);
+    cubics grouped by their number of pieces, so each group is one array operation.
+    """
+    c3, c2, c1, c0 = cubics
+    shape = c0.shape
+    c3, c2, c1, c0 = (np.ravel(v) for v in (c3, c2, c1, c0))
+    out = np.empty(c0.shape)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        vertex = np.where(c3 != 0, -c2 / (3.0 * c3), 0.0)
+        inside = (vertex > 0) & (vertex < 1)
+        slopes = [np.abs(c1), np.abs(c1 + 2.0 * c2 + 3.0 * c3),
+                  np.where(inside, np.abs(c1 + vertex * (2.0 * c2 + 3.0 * c3 * vertex)), 0.0)]
+        pieces = np.ceil(2.0 * np.maximum.reduce(slopes))
+        # P's maximum on [0, 1]: at an end or at a critical point 3 c3 t^2 + 2 c2 t + c1 = 0 inside
+        disc = np.sqrt(np.maximum(c2 * c2 - 3.0 * c3 * c1, 0.0))
+        roots = [np.where(c3 != 0, (-c2 + sign * disc) / (3.0 * c3), np.where(c2 != 0, -c1 / (2.0 * c2), 0.0))
+                 for sign in (1.0, -1.0)]
+        top = np.maximum(c0, c0 + c1 + c2 + c3)
+        for r in roots:
+            r = np.clip(np.nan_to_num(r), 0.0, 1.0)
+            top = np.maximum(top, ((c3 * r + c2) * r + c1) * r + c0)
+    few = np.isfinite(pieces) & (pieces <= _MOST_EVEN_PIECES)
+    for n in np.unique(np.maximum(pieces[few], 1)).astype(int):
+        group = np.flatnonzero(few & (np.maximum(pieces, 1) == n))
+        edges = np.linspace(0.0, 1.0, n + 1)
+        t = (edges[:-1, None] + (1.0 / n) * _GL_NODES).ravel()
+        w = np.tile(_GL_WEIGHTS / n, n)
+        p = ((c3[group, None] * t + c2[group, None]) * t + c1[group, None]) * t + c0[group, None]
+        with np.errstate(under="ignore"):
+            total = np.sum(np.exp(p - top[group, None]) * w, axis=1)
+        scale = np.clip(top[group], -700.0, 700.0)
+        with np.errstate(over="ignore", under="ignore"):
+            out[group] = np.exp(top[group] - scale) * total * np.exp(scale)
+    keys = [np.ravel(v) for v in (x1, x2, m1, m2)]
+    for i in np.flatnonzero(~few):                   # steep ones: the careful path, one at a time
+        out[i] = _exp_cubic_integral(*(float(v[i]) for v in keys), 0.0, 1.0)
+    return out.reshape(shape)
 
 
 def _sum(parts):

@@ -522,11 +522,14 @@ def test_orders_beyond_the_degree_are_zero_at_once():
 def test_piecewise_polynomials_check_their_arguments_and_extrapolate_per_call():
     s = Spline([0.0, 1.0, 3.0, 3.5], knots=[0.0, 1.0, 2.0, 4.0])
     p = s.derivative()
-    for bad in (-1, 0.5, True):
+    for bad in (0.5, True, "1"):
         with pytest.raises(ValueError, match="nu"):
             p.derivative(bad)
         with pytest.raises(ValueError, match="nu"):
             p.antiderivative(bad)
+    q = np.linspace(-1.0, 5.0, 13)                     # negative orders swap, as SciPy's
+    assert np.array_equal(p.derivative(-1)(q), p.antiderivative(1)(q))
+    assert np.array_equal(s.antiderivative(-2)(q), s.derivative(2)(q))
     with pytest.raises(ValueError, match="a must be a scalar"):
         p.integrate([0.0, 1.0], 2.0)
     with pytest.raises(ValueError, match="extrapolate"):
@@ -580,3 +583,73 @@ def test_values_without_keys_are_refused_by_name():
             Spline(np.zeros(shape))
     with pytest.raises(ValueError, match="at least two keys"):
         Spline(np.zeros((3, 1)), axis=1)
+
+
+# --- a third attack: empty intervals, overflow at the edges, from_scipy's exact zeros ---------------------
+
+def test_empty_intervals_integrate_to_zero_and_whole_periods_to_the_period():
+    from scipy.interpolate import CubicHermiteSpline
+    for mode in ("hold", True, False, "periodic"):
+        s = Spline([0.0, 1.0, 3.0], extrapolate=mode)
+        assert s.integrate(1.0, 1.0) == 0.0
+        assert np.array_equal(Spline(np.ones((3, 2)), extrapolate=mode).integrate(0.5, 0.5), [0.0, 0.0])
+    x, y = np.array([0.0, 1.0, 2.5, 4.0]), np.array([1.0, 3.0, 2.0, 1.0])
+    obj = CubicHermiteSpline(x, y, [0.5, -0.2, -1.0, 0.5], extrapolate="periodic")
+    s = Spline.from_scipy(obj)
+    for a, b in ((0.0, 4.0), (4.0, 0.0), (1.0, 5.0), (-3.0, 9.0)):
+        assert s.integrate(a, b) == pytest.approx(obj.integrate(a, b), rel=1e-13), (a, b)
+        assert type(s.derivative().integrate(a, b)) is float
+    assert np.isnan(s.integrate(0.0, np.inf)) and np.isnan(s.derivative().integrate(0.0, np.inf))
+    assert np.isnan(Spline([0.0, 1.0, 3.0], extrapolate=True).integrate(np.inf, np.inf))
+    assert np.isnan(Spline([0.0, 1.0, 3.0]).derivative().integrate(np.inf, np.inf))
+
+
+def test_no_warning_at_the_edges_of_the_double_range():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert np.isnan(Spline([0.0, 1.0, 3.0], extrapolate="periodic")(np.inf))
+        assert Spline([0.0, 1.0, 3.0]).integrate(-1.7e308, 1.7e308) == np.inf
+        tiny = Spline([0.0, 1.0, 3.0], knots=[0.0, 1e-300, 2e-300])
+        assert tiny.derivative(2)(1e-300) == tiny(1e-300, nu=2) == np.inf      # overflows to inf, not NaN
+        huge = Spline([0.0, 1e300, 3e300], knots=[0.0, 1e300, 2e300])
+        assert huge.antiderivative()(2e300) == np.inf == huge.integrate(0.0, 2e300)
+        assert huge.antiderivative().derivative()(1.5e300) == pytest.approx(huge(1.5e300), rel=1e-14)
+        assert Spline([1e308, 1.7e308], knots=[0.0, 1e300], log=True).integrate(0.0, 1e300) == np.inf
+        # a whole segment whose mean is finite although x1 + x2 is not (exact: 1.7579166666666666e+308)
+        near = Spline([1.7e308, 1.79e308, 1.75e308], knots=[0.0, 1.0, 2.0])
+        assert near.integrate(0.0, 1.0) == pytest.approx(1.7579166666666666e+308, rel=1e-15)
+
+
+def test_from_scipy_keeps_the_exact_zeros_of_lower_degree_pieces():
+    from scipy.interpolate import PchipInterpolator, PPoly
+    x = [0.0, 1.0, 2.5, 3.0, 4.5]
+    line = PPoly([[0.3, 0.3, 0.3, 0.3], [0.7, 1.0, 1.45, 1.6]], x)          # exactly 0.3 u + 0.7
+    s = Spline.from_scipy(line)
+    for u in (100.0, 1e6, -1e8):
+        assert s(u) == pytest.approx(line(u), rel=1e-15)
+    assert s(-np.inf) == -np.inf and s(np.inf) == np.inf and s(10.0, nu=2) == 0.0
+    quadratic = PchipInterpolator(x, [0.0, 1.0, 1.5, 4.0, 5.0]).derivative()
+    q = Spline.from_scipy(quadratic)
+    assert q(-1e8, nu=3) == 0.0 and np.sign(q(-np.inf)) == np.sign(quadratic(-1e12))
+
+
+def test_piecewise_inverse_follows_extrapolate():
+    speed = Spline([1.0, 2.0, 3.0], knots=[0.0, 1.0, 2.0], extrapolate=True)
+    distance = speed.antiderivative()
+    assert distance.inverse(distance(5.0)) == pytest.approx(5.0, rel=1e-15)
+    assert distance.inverse(distance(5.0), extrapolate="hold") == 2.0
+    assert np.isnan(distance.inverse(distance(5.0), extrapolate=False))
+    held = Spline([1.0, 2.0, 3.0], knots=[0.0, 1.0, 2.0]).antiderivative()
+    assert held.inverse(held(5.0)) == 2.0                          # its own default: hold
+
+
+def test_lpchip_derivatives_integrate_and_go_back_down():
+    s = Spline([1e-3, 1.0, 1e4, 1e9], log=True)
+    d = s.derivative()
+    assert d.extrapolate == "hold"
+    assert d.integrate(0.2, 2.7) == pytest.approx(s(2.7) - s(0.2), rel=1e-15)
+    assert d.antiderivative() is s and s.derivative(2).antiderivative()(1.3) == d(1.3)
+    with pytest.raises(ValueError, match="up to nu = 3"):
+        s.derivative(4)
+    with pytest.raises(ValueError, match="no antiderivative in closed form"):
+        d.antiderivative(2)
