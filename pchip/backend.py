@@ -130,7 +130,7 @@ class NumpyBackend(_IEEEScaling):
     def host_fix(encoded, fix, args):
         """Settle the undecided inversions: ``encoded`` holds t where it is
         decided and -1 - t (t the candidate) where not; those elements are
-        replaced by ``fix(*args, t)`` (see :func:`pchip.solver.solve`)."""
+        replaced by ``fix(*args, t)`` (see :func:`pchip.solver.inverse_on`)."""
         idx = np.flatnonzero(encoded < 0)
         if idx.size == 0:
             return encoded

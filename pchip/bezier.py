@@ -22,7 +22,7 @@ the curve with the given doubles: 3 p1x and 1 - p2x are never rounded.  How:
    steps where the first is not decided;
 3. where a sign is too close to call (a tie, a flat point of inflection, a
    root below 2^-960), it is decided with exact integer arithmetic
-   (:func:`pchip.exact.bezier_root`: galloping from the candidate and
+   (:func:`pchip.exact_roots.bezier_root`: galloping from the candidate and
    bisection on the doubles).
 
 The same certificate as every inversion of the package
@@ -132,7 +132,7 @@ class CubicBezier:
         array([0. , 0.5])
         """
         if backend == "jax":
-            from . import jax as pj
+            from . import _jax as pj
             return pj.bezier_parameter(self.p1x, self.p2x, x)
         if backend != "numpy":
             raise ValueError(f"backend must be 'numpy' or 'jax', got {backend!r}")

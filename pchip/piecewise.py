@@ -1,7 +1,7 @@
 """The inverse of a piecewise curve, for any backend: segment search, then the segment's inverse.
 
 This is the kernel behind :meth:`pchip.Spline.inverse` and
-:func:`pchip.jax.spline_inverse`.  A curve hands over its
+:func:`pchip._jax.spline_inverse`.  A curve hands over its
 :class:`InverseTables` (computed once, when the curve is built); the kernel
 finds the segment whose keys bracket y by a binary search, inverts that
 Hermite segment with the solver of :mod:`pchip.solver`, and maps the
@@ -68,7 +68,7 @@ def locate(be, tables, y, *, method, log, decreasing, hermite_solver):
     ``log``: LPCHIP (the tables hold log-values, y is a value); ``decreasing``:
     the keys decrease (``tables.search`` holds them negated);
     ``hermite_solver(be, x1, x2, m1, m2, y, method=...)`` is
-    :func:`pchip.solver.solve_hermite` or, in :mod:`pchip.jax`, its
+    :func:`pchip.solver.inverse_hermite_on` or, in :mod:`pchip.jax`, its
     differentiable wrapper.  The compiled kernel
     (:mod:`pchip._core.compiled`) runs :func:`segment_of`, the Hermite
     inversion and :func:`clamp_to_range` element by element.

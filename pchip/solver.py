@@ -11,7 +11,7 @@ PCHIP (Eqs. 1-9), for every finite double input:
   error bound (:func:`_certify`); the rare inversions it cannot decide --
   the root within about 2^-93 of a midpoint, or magnitudes beyond what
   double-double can represent -- are settled exactly by integer arithmetic
-  (:mod:`pchip.exact`).
+  (:mod:`pchip.exact_roots`).
 * ``method="fast"``: a safeguarded Halley iteration in double precision on
   scale-free ratios, within 8 ulps of the exact root on every finite input
   (``tests/test_whole_range.py``), never NaN nor outside [0, 1] for finite
@@ -31,7 +31,7 @@ beyond x2 gives 1 (clamping); decreasing segments are handled alike.
 The solver is written once against a backend ``be`` (:mod:`pchip.backend`
 for interpreted NumPy, :mod:`pchip.jax` for JAX, and the compiled scalar
 backend of :mod:`pchip._core.compiled`), with a fixed number of iterations so
-that it traces under ``jit``; :func:`solve` and :func:`solve_hermite` run it
+that it traces under ``jit``; :func:`inverse_on` and :func:`inverse_hermite_on` run it
 on any backend, :func:`inverse` and :func:`inverse_hermite` on the compiled one.
 """
 from __future__ import annotations
@@ -42,12 +42,12 @@ from fractions import Fraction
 import numpy as np
 from numpy.typing import ArrayLike
 
-from . import exact
+from . import exact_roots
 from ._core import compiled
 from ._core.inversions import hermite_encoded, pchip_encoded
 from .validation import real_float, real_arrays
 
-__all__ = ["inverse", "inverse_hermite", "solve", "solve_hermite", "check_method", "check_monotone_tangents",
+__all__ = ["inverse", "inverse_hermite", "inverse_on", "inverse_hermite_on", "check_method", "check_monotone_tangents",
            "METHODS", "DEFAULT_METHOD"]
 
 METHODS = ("fast", "accurate")
@@ -63,16 +63,16 @@ def check_method(method):
 
 
 
-def solve(be, x0, x1, x2, x3, y, method=DEFAULT_METHOD):
+def inverse_on(be, x0, x1, x2, x3, y, method=DEFAULT_METHOD):
     """Inverse PCHIP from four keys, on values of one shape, with backend ``be``."""
     check_method(method)
     encoded = pchip_encoded(be, x0, x1, x2, x3, y, method == "accurate")
     if method == "fast":                # never undecided: no host branch to trace
         return encoded
-    return be.host_fix(encoded, exact.pchip_roots, (x0, x1, x2, x3, y))
+    return be.host_fix(encoded, exact_roots.pchip_roots, (x0, x1, x2, x3, y))
 
 
-def solve_hermite(be, x1, x2, m1, m2, y, method=DEFAULT_METHOD):
+def inverse_hermite_on(be, x1, x2, m1, m2, y, method=DEFAULT_METHOD):
     """Inverse of one monotone Hermite segment given its end values and tangents,
     with backend ``be`` (see :func:`pchip._core.inversions.hermite_encoded`).
 
@@ -81,7 +81,7 @@ def solve_hermite(be, x1, x2, m1, m2, y, method=DEFAULT_METHOD):
     """
     check_method(method)
     encoded = hermite_encoded(be, x1, x2, m1, m2, y, method == "accurate")
-    return be.host_fix(encoded, exact.hermite_roots, (x1, x2, m1, m2, y))
+    return be.host_fix(encoded, exact_roots.hermite_roots, (x1, x2, m1, m2, y))
 
 
 def inverse_hermite(x1: ArrayLike, x2: ArrayLike, m1: ArrayLike, m2: ArrayLike, y: ArrayLike, *,

@@ -62,7 +62,7 @@ from ._core import compiled, tangents
 from .polynomial_curve import (bisect_doubles, check_extrapolate, continued_roots, from_cubics, horner, periodic_integral,
                                scalar_bound, scipy_shape)
 from .piecewise import InverseTables, curve_inverse, curve_parameter, locate
-from .solver import DEFAULT_METHOD, check_method, solve_hermite
+from .solver import DEFAULT_METHOD, check_method, inverse_hermite_on
 from .validation import check_order, real_array
 
 __all__ = ["Spline"]
@@ -620,7 +620,7 @@ class Spline:
 
     def _inverse_held(self, y, method, backend):
         if backend == "jax":
-            from . import jax as pj
+            from . import _jax as pj
             y = pj.real_jax_array("y", y)
             if self._device_tables is None:          # sent to the device once, kept there
                 self._device_tables = pj.device_tables(self._tables)
@@ -633,10 +633,10 @@ class Spline:
         if not compiled.AVAILABLE:
             with np.errstate(all="ignore"):
                 u = curve_inverse(NUMPY, self._tables, np.asarray(y), method=method, log=self.log,
-                                  uniform=self.uniform, decreasing=self._decreasing, hermite_solver=solve_hermite)
+                                  uniform=self.uniform, decreasing=self._decreasing, hermite_solver=inverse_hermite_on)
             return u if u.ndim else float(u)
         if type(y) is float:
-            k, t, w, u = compiled.kernels().curve_scalar(self._packed, y, method == "accurate", self.log,
+            k, t, w, u = compiled.library().curve_scalar(self._packed, y, method == "accurate", self.log,
                                                          self._decreasing, self.uniform)
             if t < 0.0:
                 _, _, u = self._settle(np.array([k]), np.array([t]), np.array([w]), np.array([u]))
@@ -678,7 +678,7 @@ class Spline:
         if not compiled.AVAILABLE:
             with np.errstate(all="ignore"):
                 k, t = locate(NUMPY, self._tables, y, method=method, log=self.log, decreasing=self._decreasing,
-                              hermite_solver=solve_hermite)
+                              hermite_solver=inverse_hermite_on)
             if y.ndim == 0:
                 return int(k), float(t)
             return k, t

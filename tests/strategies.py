@@ -18,9 +18,9 @@ import math
 from hypothesis import strategies as st
 
 try:                                    # tests/ is not a package; pytest puts it on sys.path
-    from . import oracle
+    from . import fraction_oracle as oracle
 except ImportError:                     # pragma: no cover - depends on how tests are collected
-    import oracle
+    import fraction_oracle as oracle
 
 MIN_SUBNORMAL = 5e-324
 MIN_NORMAL = 2.2250738585072014e-308

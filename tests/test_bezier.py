@@ -1,6 +1,6 @@
 """pchip.CubicBezier (CSS timing functions): correct rounding of the exact curve, NumPy and JAX.
 
-The oracle (``tests/oracle.py``) decides signs of x(t) - x at dyadic t with
+The oracle (``tests/fraction_oracle.py``) decides signs of x(t) - x at dyadic t with
 integers only and shares no code with :mod:`pchip.bezier`.
 """
 import math
@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import oracle
+import fraction_oracle as oracle
 import pchip
 import pchip.jax as pj
 from pchip import CubicBezier
@@ -163,9 +163,9 @@ def test_extreme_shapes_are_certified_without_the_exact_path(monkeypatch):
     One limit: for x(t) = t^3 the certificate's bound counts the quadratic
     coefficient's absolute parts (3 d1 + 2 |m1| + |m2|, whose sum cancels to 0),
     so roots below about 2^-35 (x below about 1e-32) go to the exact path there."""
-    from pchip import exact
+    from pchip import exact_roots
     calls = []
-    monkeypatch.setattr(exact, "bezier_roots", lambda *a: calls.append(a) or math.nan)
+    monkeypatch.setattr(exact_roots, "bezier_roots", lambda *a: calls.append(a) or math.nan)
     rng = np.random.default_rng(8)
     x = np.concatenate([rng.random(500), 10.0 ** rng.uniform(-280, 0, 500)])
     for p1x, p2x in ((0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (1 / 3, 2 / 3)):

@@ -2,7 +2,7 @@
 
 * The certificate's constants come from :mod:`pchip._core.bound` (exact
   arithmetic over the error model), not from prose.
-* ``pchip/_core/hard_cases.json`` (written by ``tests/make_hard_cases.py``
+* ``pchip/_core/hard_cases.json`` (written by ``scripts/make_hard_cases.py``
   from the independent oracle) is answered exactly on every route: the
   compiled ufuncs, the compiled scalar calls, interpreted NumPy and JAX.
 * The compiled kernel gives the interpreted backend's bits, ``fast`` too.
@@ -19,7 +19,7 @@ from pchip import CubicBezier, doubledouble, solver
 from pchip._core import bound, certificate, compiled
 from pchip.backend import NUMPY
 
-import oracle
+import fraction_oracle as oracle
 
 CASES = json.loads(resources.files("pchip._core").joinpath("hard_cases.json").read_text())
 
@@ -90,10 +90,10 @@ def test_the_compiled_kernel_gives_the_interpreted_bits(method):
     keys[::7] = keys[::7, ::-1]                                   # decreasing segments too
     y = keys[:, 1] + (keys[:, 2] - keys[:, 1]) * rng.random(n) ** rng.integers(1, 40, n)
     with np.errstate(all="ignore"):
-        interpreted = solver.solve(NUMPY, *keys.T, y, method=method)
+        interpreted = solver.inverse_on(NUMPY, *keys.T, y, method=method)
         d = keys[:, 2] - keys[:, 1]
         m1, m2 = d * rng.uniform(0, 3, n), d * rng.uniform(0, 3, n)
-        interpreted_h = solver.solve_hermite(NUMPY, keys[:, 1], keys[:, 2], m1, m2, y, method=method)
+        interpreted_h = solver.inverse_hermite_on(NUMPY, keys[:, 1], keys[:, 2], m1, m2, y, method=method)
     ok = np.isfinite(d)
     assert same_bits(pchip.inverse(*keys.T, y, method=method), interpreted)
     assert same_bits(pchip.inverse_hermite(keys[ok, 1], keys[ok, 2], m1[ok], m2[ok], y[ok], method=method),
@@ -276,7 +276,7 @@ def test_the_spline_and_jax_tangents_take_extreme_steps():
     assert np.allclose(s.inverse_tables.m_left[1:], want, rtol=0, atol=2 * 2.0 ** -1074)
     # Steps near the top of the range, where 2 p overflowed in JAX's old form (XLA flushes
     # subnormals to zero, so JAX's derivatives read tiny steps as 0, as documented).
-    pj = pytest.importorskip("pchip.jax")
+    _jax = pytest.importorskip("pchip._jax")
     big = pchip.Spline([-1.7e308, 0.0, 1.7e308])
-    m = np.asarray(pj._tangent(np.array([1.7e308]), np.array([1.7e308])))      # the tests run JAX in 64-bit mode
+    m = np.asarray(_jax._tangent(np.array([1.7e308]), np.array([1.7e308])))      # the tests run JAX in 64-bit mode
     assert m[0] == big.inverse_tables.m_left[1] == 1.7e308

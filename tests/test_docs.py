@@ -6,7 +6,7 @@ import pytest
 
 import pchip
 import pchip.jax as pj
-from pchip import bezier, solver, spline
+from pchip import _jax, bezier, solver, spline
 
 PUBLIC = [pchip.inverse, pchip.inverse_hermite, pchip.Spline, pchip.Spline.inverse, pchip.Spline.from_scipy, pj.inverse,
           pchip.CubicBezier, pchip.CubicBezier.parameter, pj.bezier_parameter]
@@ -21,7 +21,7 @@ def test_numpydoc_sections(function):
         assert f"{section}\n{'-' * len(section)}" in doc, f"{function.__qualname__} lacks {section}"
 
 
-@pytest.mark.parametrize("module", [solver, spline, bezier, pj], ids=lambda m: m.__name__)
+@pytest.mark.parametrize("module", [solver, spline, bezier, _jax], ids=lambda m: m.__name__)   # pchip.jax's are _jax's
 def test_examples_run(module):
     failures, tried = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert tried > 0 and failures == 0

@@ -10,7 +10,8 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from pchip import inverse, paper, reference
+from pchip import inverse, paper
+from pchip.study import ground_truth
 from pchip import jax as pj
 from pchip.study.sampling import adversarial, sample
 
@@ -28,8 +29,8 @@ def ulps(x, y, method, backend="numpy"):
     x = np.asarray(x, dtype=float)
     x0, x1, x2, x3 = x
     t = BACKENDS[backend](x0, x1, x2, x3, y, method=method)
-    exact = reference.inverse_exact_array(x0, x1, x2, x3, y)
-    return reference.ulp_errors(t, exact)
+    exact = ground_truth.inverse_exact_array(x0, x1, x2, x3, y)
+    return ground_truth.ulp_errors(t, exact)
 
 
 @backends
@@ -60,7 +61,7 @@ def test_fast_is_bounded_on_adversarial_families(backend):
     # a few ulps of the data, i.e. t is the exact inverse of a nearby y.
     x0, x1, x2, x3, y = cases
     scale = np.maximum(np.abs(x1), np.abs(x2))
-    res = np.array([float(reference.pchip_exact(*c[:4], ti) - reference.as_mpf(c[4]))
+    res = np.array([float(ground_truth.pchip_exact(*c[:4], ti) - ground_truth.as_mpf(c[4]))
                     for c, ti in zip(cases.T, t)])
     assert np.all(np.abs(res) <= 64 * np.spacing(scale))
 
@@ -69,8 +70,8 @@ def test_paper_method_is_far_worse_on_the_same_families():
     # Documents why the project needs its own solver (not a pass/fail of ours).
     cases = adversarial()
     t = paper.inv_pchip_poly3(*cases)
-    exact = reference.inverse_exact_array(*cases)
-    assert reference.ulp_errors(t, exact).max() > 1e6
+    exact = ground_truth.inverse_exact_array(*cases)
+    assert ground_truth.ulp_errors(t, exact).max() > 1e6
 
 
 @backends

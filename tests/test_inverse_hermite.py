@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-import oracle
+import fraction_oracle as oracle
 import pchip
 
 
@@ -39,7 +39,7 @@ def test_accurate_is_correctly_rounded_and_fast_within_8_ulps():
     import pchip.jax as pj
     with jax.enable_x64(True):
         direct = np.asarray(pj.inverse_hermite(*args))
-        mapped = np.asarray(jax.jit(jax.vmap(lambda *a: pj.hermite_inverse_kernel(*a, "accurate")))(*args))
+        mapped = np.asarray(jax.jit(jax.vmap(lambda *a: pj.inverse_hermite_unjitted(*a, "accurate")))(*args))
     np.testing.assert_array_equal(direct, accurate)
     np.testing.assert_array_equal(mapped, accurate)
 

@@ -6,7 +6,8 @@ import pytest
 import jax
 import jax.numpy as jnp
 
-from pchip import Spline, inverse, paper, reference
+from pchip import Spline, inverse, paper
+from pchip.study import ground_truth
 from pchip import jax as pj
 from pchip.study.sampling import sample
 
@@ -31,8 +32,8 @@ def test_accurate_jax_against_mpmath():
     x, t0 = sample("increasing", 300, np.random.default_rng(1))
     y = paper.pchip(*x, t0)
     t = np.asarray(pj.inverse(*x, y, method="accurate"))
-    exact = reference.inverse_exact_array(*x, y)
-    assert reference.ulp_errors(t, exact).max() <= 1.0
+    exact = ground_truth.inverse_exact_array(*x, y)
+    assert ground_truth.ulp_errors(t, exact).max() <= 1.0
 
 
 def test_conventions_and_vmap():
@@ -61,8 +62,8 @@ def test_dt_dy_against_mpmath():
     y = 0.8
     g = float(jax.grad(lambda yy: pj.inverse(*x, yy, method="accurate"))(y))
     with mpmath.workdps(50):
-        t = reference.inverse_exact(*x, y)
-        slope = reference.derivative_exact(*x, t)     # dt/dy = 1 / P'(t*)
+        t = ground_truth.inverse_exact(*x, y)
+        slope = ground_truth.derivative_exact(*x, t)     # dt/dy = 1 / P'(t*)
         expected = float(1 / slope)
     assert g == pytest.approx(expected, rel=1e-12)
 
@@ -86,7 +87,8 @@ def test_solver_compiles_to_one_fused_loop(method):
     # accurate method then only tests that loop's output for undecided
     # elements (a compare and a reduction) and branches to the host fallback.
     args = [jax.ShapeDtypeStruct((4096,), jnp.float64)] * 5
-    for entry in (pj._inverse_jit.top_level, pj._inverse_jit.nested):
+    from pchip import _jax
+    for entry in (_jax._inverse_jit.top_level, _jax._inverse_jit.nested):
         text = entry.lower(*args, method=method).compile().as_text()
         entry_body = text[text.index("ENTRY"):]
         fusions = [line for line in entry_body.splitlines() if " fusion(" in line]

@@ -111,13 +111,23 @@ def private(name):
     return name.startswith("_") and not (name.startswith("__") and name.endswith("__"))
 
 
+#: The library's private modules (``pchip._jax``, ``pchip._core``, ...): the library's own modules may
+#: import them (internals shared, a public module re-exports), as SciPy and JAX do; nothing above it may.
+LIBRARY_PRIVATE_MODULES = {m.split(".")[1] for m in MODULES if m.count(".") >= 1 and private(m.split(".")[1])}
+
+
+def in_library(name):
+    return name.startswith("pchip.") and not name.startswith(("pchip.study", "pchip.cli", "pchip.__main__"))
+
+
 @pytest.mark.parametrize("name,source", list(code_sources()), ids=lambda v: v if "\n" not in v else "")
 def test_no_private_name_crosses_a_module_line(name, source):
     tree = ast.parse(source)
     module_aliases = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom):
-            bad = [a.name for a in node.names if private(a.name)]
+            bad = [a.name for a in node.names if private(a.name)
+                   and not (in_library(name) and a.name in LIBRARY_PRIVATE_MODULES and node.level == 1)]
             assert not bad, f"{name} imports private {bad} from {node.module}"
             source_module = node.module or ""
             if node.level or source_module.startswith("pchip"):
@@ -170,8 +180,8 @@ def test_only_the_cli_talks_to_the_user():
 
 def test_the_library_core_needs_numpy_only():
     code = ("import sys\n"
-            "import pchip, pchip.solver, pchip.spline, pchip.paper, pchip.hermite, pchip.exact, "
-            "pchip.piecewise, pchip.backend, pchip.validation, pchip.doubledouble, pchip.reference, "
+            "import pchip, pchip.solver, pchip.spline, pchip.paper, pchip.hermite, pchip.exact_roots, "
+            "pchip.piecewise, pchip.backend, pchip.validation, pchip.doubledouble, pchip.study.ground_truth, "
             "pchip.camera\n"
             "heavy = ('jax', 'matplotlib', 'sympy', 'tqdm', 'scipy', 'numba')\n"
             "print(','.join(m for m in heavy if m in sys.modules))\n"

@@ -1,4 +1,4 @@
-"""The exact oracle (tests/oracle.py) checked on its own: by hand, against
+"""The exact oracle (tests/fraction_oracle.py) checked on its own: by hand, against
 mpmath at 600 digits, against a naive Fraction evaluation, and for internal
 consistency over the whole double range.  It is the ground truth of the
 correct-rounding tests, so it must not be checked against ``pchip``.
@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import oracle
+import fraction_oracle as oracle
 from pchip.study.sampling import whole_range
 from strategies import (MAX_DOUBLE, MIN_NORMAL, MIN_SUBNORMAL, finite_doubles,
                         hermite_segments, segments)

@@ -5,7 +5,7 @@ import mpmath
 import numpy as np
 import pytest
 
-import oracle
+import fraction_oracle as oracle
 from pchip.study import figures, report, solvers, verdicts
 
 

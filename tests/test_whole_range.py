@@ -1,6 +1,6 @@
 """The certified inverse over the whole double range, against the exact oracle.
 
-``tests/oracle.py`` decides the exact residual's sign with integers and
+``tests/fraction_oracle.py`` decides the exact residual's sign with integers and
 Fractions; it shares no code with the solver.  ``accurate`` must return the
 double nearest the exact root (ties to even); ``fast`` must be within 8 ulps
 of it, in [0, 1] and never NaN.  The inputs span every finite double:
@@ -17,9 +17,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import oracle
+import fraction_oracle as oracle
 import strategies
-from pchip import Spline, exact, inverse, paper, solver
+from pchip import Spline, exact_roots, inverse, paper, solver
 from pchip import jax as pj
 from pchip.backend import NUMPY
 from pchip.study.sampling import adversarial, sample, whole_range
@@ -113,7 +113,7 @@ def test_jax_accurate_is_correctly_rounded_everywhere(case):
 @given(strategies.hermite_segments(), st.sampled_from(["fast", "accurate"]))
 def test_hermite_segments_with_tangents_up_to_3(case, method):
     with np.errstate(all="ignore"):
-        t = solver.solve_hermite(NUMPY, *(np.array([v]) for v in case), method=method)[0]
+        t = solver.inverse_hermite_on(NUMPY, *(np.array([v]) for v in case), method=method)[0]
     if method == "accurate":
         assert oracle.is_correctly_rounded_hermite(*case, t)
         return
@@ -207,8 +207,8 @@ def test_python_floats_give_the_array_route_bits():
 def _count_fallbacks(monkeypatch):
     calls = []
     for name in ("pchip_roots", "hermite_roots"):
-        real = getattr(exact, name)
-        monkeypatch.setattr(exact, name, lambda *a, real=real: calls.append(a[0].size) or real(*a))
+        real = getattr(exact_roots, name)
+        monkeypatch.setattr(exact_roots, name, lambda *a, real=real: calls.append(a[0].size) or real(*a))
     return calls
 
 
@@ -244,7 +244,7 @@ def test_the_certificate_decides_ordinary_data(monkeypatch):
 def test_hermite_conventions(method):
     def solve(*args):
         with np.errstate(all="ignore"):
-            t = solver.solve_hermite(NUMPY, *(np.array([v], dtype=float) for v in args), method=method)
+            t = solver.inverse_hermite_on(NUMPY, *(np.array([v], dtype=float) for v in args), method=method)
         assert t.dtype == np.float64
         return float(t[0])
     assert solve(1.0, 1.0, 0.0, 0.0, 1.0) == 0.5                   # x1 == x2, as in the paper
@@ -259,8 +259,8 @@ def test_hermite_conventions(method):
 
 def test_the_fallback_settles_what_the_certificate_cannot(monkeypatch):
     calls = []
-    real = exact.pchip_roots
-    monkeypatch.setattr(exact, "pchip_roots", lambda *a: calls.append(a[0].size) or real(*a))
+    real = exact_roots.pchip_roots
+    monkeypatch.setattr(exact_roots, "pchip_roots", lambda *a: calls.append(a[0].size) or real(*a))
     assert inverse(-2.0, 0.0, 2.0, 4.0, 5e-324) == 0.0              # an exact tie
     assert sum(calls) == 1
 
@@ -348,7 +348,7 @@ def test_hermite_fast_near_the_middle():
     m1, m2 = d1 * (2.0 - 10.0 ** rng.uniform(-12, -1, n)), d1 * (2.0 - 10.0 ** rng.uniform(-12, -1, n))
     y = x1 + rng.uniform(0.3, 0.7, n) * d1
     with np.errstate(all="ignore"):
-        t = solver.solve_hermite(NUMPY, x1, x2, m1, m2, y, method="fast")
+        t = solver.inverse_hermite_on(NUMPY, x1, x2, m1, m2, y, method="fast")
     bad = [c for c, ti in zip(np.vstack([x1, x2, m1, m2, y]).T.tolist(), t.tolist())
            if not oracle.within_ulps_hermite(*c, ti, 8)]
     assert not bad, bad[:3]

@@ -21,7 +21,7 @@ fast-math), so the compiled kernel gives the interpreted one's bits
   (``numba.prange``) from :data:`PARALLEL_MIN` elements on; numba's
   ``NUMBA_NUM_THREADS`` sets how many.  Python floats go through the
   compiled scalar function (no array is made).
-* The undecided elements (encoded -1 - t) are settled by :mod:`pchip.exact`
+* The undecided elements (encoded -1 - t) are settled by :mod:`pchip.exact_roots`
   afterwards, as on every backend.
 * **First use.**  ``import pchip`` does not import numba.  The first call of a
   kernel in a process imports numba and loads the machine code from the
@@ -48,13 +48,13 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from .. import exact
+from .. import exact_roots
 from ..backend import NUMPY, SCALAR
 from . import inversions
 
 _SCALAR_KERNELS = {}
 
-__all__ = ["AVAILABLE", "PARALLEL_MIN", "Problem", "PCHIP", "HERMITE", "BEZIER", "kernels", "run_loop",
+__all__ = ["AVAILABLE", "PARALLEL_MIN", "Problem", "PCHIP", "HERMITE", "BEZIER", "library", "run_loop",
            "cache_folder"]
 
 
@@ -68,8 +68,8 @@ class Problem(NamedTuple):
 
     @property
     def fix(self):
-        """The exact fallback, :mod:`pchip.exact`'s vectorised root (looked up on each use)."""
-        return getattr(exact, self.fix_name)
+        """The exact fallback, :mod:`pchip.exact_roots`'s vectorised root (looked up on each use)."""
+        return getattr(exact_roots, self.fix_name)
 
     def scalar(self, args, accurate):
         """One inversion on Python floats, settled: the compiled scalar kernel (or,
@@ -77,7 +77,7 @@ class Problem(NamedTuple):
         where it is undecided."""
         kernel = _SCALAR_KERNELS.get((self.name, AVAILABLE))
         if kernel is None:
-            kernel = (getattr(kernels(), self.name + "_scalar") if AVAILABLE
+            kernel = (getattr(library(), self.name + "_scalar") if AVAILABLE
                       else functools.partial(self.encoded, SCALAR))
             _SCALAR_KERNELS[(self.name, AVAILABLE)] = kernel
         t = kernel(*args, accurate)
@@ -217,7 +217,7 @@ if hasattr(os, "register_at_fork"):
 def run_loop(name, size, *args):
     """Run the compiled loop ``name`` (e.g. ``"pchip_array"``) over ``size`` elements,
     on every core when the array is large and no other thread is using them."""
-    compiled_kernels = kernels()
+    compiled_kernels = library()
     if size >= PARALLEL_MIN and _PARALLEL["allowed"] and _PARALLEL_LOCK.acquire(blocking=False):
         try:
             return getattr(compiled_kernels, name + "_parallel")(*args)
@@ -278,7 +278,7 @@ def _load():
     return module
 
 
-def kernels():
+def library():
     """The compiled kernels' module (imported, and compiled or loaded, on first use)."""
     global _KERNELS
     if _KERNELS is None:

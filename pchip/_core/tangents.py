@@ -7,7 +7,7 @@ and 0 where a difference is 0 or (Eq. 4) the differences differ in sign.
 It is written here once, in the four arithmetics that need it; nowhere else
 in the library (the paper mirror, :mod:`pchip.hermite`, keeps the paper's
 own form 2 / Delta_k with its absolute thresholds, because it is the paper;
-:mod:`pchip.reference` and the tests keep independent copies as oracles):
+:mod:`pchip.study.ground_truth` and the tests keep independent copies as oracles):
 
 * :func:`harmonic` -- doubles, NumPy or JAX arrays: the curves' tangents
   (``Spline``, ``pchip.jax`` and its derivatives), threshold-free and written
@@ -18,7 +18,7 @@ own form 2 / Delta_k with its absolute thresholds, because it is the paper;
 * :func:`double_double` and :func:`dd_pchip` -- the certificate's tangents
   as double-double pairs, about 2^-100 relative (:mod:`pchip._core.certificate`);
 * :func:`exact` -- a numerator and denominator in integers, for the exact
-  fallback (:mod:`pchip.exact`).
+  fallback (:mod:`pchip.exact_roots`).
 
 ``tests/test_certificate.py::test_the_tangent_rule_agrees_in_every_arithmetic``
 checks the four against each other and against Fractions.

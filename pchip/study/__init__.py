@@ -5,6 +5,7 @@ uses it.  It needs the ``study`` extra (matplotlib, tqdm, sympy, jax).
 
 Modules
 -------
+ground_truth       the exact root t* to 60 digits with mpmath: the study's reference
 sampling           the random inputs of the experiments
 experiments        Section III: root selection, robustness, hypotheses, error split
 count_test         the verdict rule for counts: an exact test at the sample sizes drawn

@@ -16,14 +16,14 @@ segment in the form of its ``kind``, as the study's solvers do:
   the paper's solvers get them.
 
 The reference, as in section 8, is the exact root t* of the exact PCHIP
-(tangents unrounded, :func:`pchip.reference.inverse_exact_array`), errors
+(tangents unrounded, :func:`pchip.study.ground_truth.inverse_exact_array`), errors
 in ulps of t*; "correctly rounded" means equal to the double nearest t*
-(:func:`pchip.exact.pchip_root`).  A ``hermite`` or ``bezier`` solver is
+(:func:`pchip.exact_roots.pchip_root`).  A ``hermite`` or ``bezier`` solver is
 given rounded doubles, so even an exact solver of those doubles is not
 always correctly rounded against t*.  Hence the *floor* row, reported
 beside the solver's: the correctly rounded root of the very doubles the
-solver was given (:func:`pchip.exact.hermite_root`, section 8's floor row,
-or :func:`pchip.exact.bezier_root`; for ``pchip``, the correctly rounded
+solver was given (:func:`pchip.exact_roots.hermite_root`, section 8's floor row,
+or :func:`pchip.exact_roots.bezier_root`; for ``pchip``, the correctly rounded
 t* itself) against t*, and in each row ``matches_floor``, the share of
 cases where the solver returned exactly the floor's double: 1.0 is a
 solver correctly rounded for its input (``pchip.inverse_hermite(...,
@@ -44,7 +44,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import exact, reference
+from .. import exact_roots
+from . import ground_truth
 from . import segment_forms
 from . import report
 from . import solvers as study
@@ -160,7 +161,7 @@ def _inputs(kind, rows):
 
 
 #: The floor of each form: the correctly rounded root of the doubles the solver is given.
-_FLOOR_ROOT = {"pchip": exact.pchip_root, "hermite": exact.hermite_root, "bezier": exact.bezier_root}
+_FLOOR_ROOT = {"pchip": exact_roots.pchip_root, "hermite": exact_roots.hermite_root, "bezier": exact_roots.bezier_root}
 
 
 def _floor(kind, args):
@@ -385,7 +386,7 @@ def evaluate(solver, *, kind="hermite", n=DEFAULT_N, seed=DEFAULT_SEED, sets=stu
                                                   else _scalar_pass(solver, call_args), TIMING_REPEATS),
                            (TIMING_REPEATS + 1) * float(time_limit), f"solver {name}, timed on the {s} set,")
         total_seconds += seconds
-        t_exact = reference.inverse_exact_array(*(np.asarray(r, dtype=np.float64) for r in cases))
+        t_exact = ground_truth.inverse_exact_array(*(np.asarray(r, dtype=np.float64) for r in cases))
         t_rounded = _floor("pchip", cases)
         floor_t = t_rounded if kind == "pchip" else _floor(kind, args)
         for key, value in (("t", t), ("floor", floor_t), ("t*", t_exact), ("rounded", t_rounded)):

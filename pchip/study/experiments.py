@@ -270,7 +270,7 @@ QUANTILES = (50, 90, 99, 99.9)
 
 def _summary(values, in_ulps=True):
     """Quantiles and max of ``values``; for errors in ulps of t* (exact, not
-    rounded to integers: :func:`pchip.reference.ulp_error`) also
+    rounded to integers: :func:`pchip.study.ground_truth.ulp_error`) also
     ``within_1_ulp`` (% with error <= 1) and ``correctly_rounded`` (% with
     error <= 0.5 ulp, i.e. t is a double nearest t*)."""
     values = np.asarray(values, dtype=float)
@@ -301,7 +301,7 @@ def error_split(distribution, samples, seed=0, libm="correctly-rounded", progres
     or t* within 0.01 of an end.  Returns the summaries and the raw arrays
     (for the study's figures) under ``"arrays"``.
     """
-    from .. import reference
+    from . import ground_truth
     chunks = list(draw(distribution, samples, seed))
     x, t0 = np.concatenate([c[0] for c in chunks], axis=1), np.concatenate([c[1] for c in chunks])
     y = paper.pchip(*x, t0)
@@ -312,9 +312,9 @@ def error_split(distribution, samples, seed=0, libm="correctly-rounded", progres
         iterator = tqdm(iterator, desc=f"mpmath/{distribution}", leave=False)
     exact = np.empty(samples, dtype=object)
     for i in iterator:
-        exact[i] = reference.inverse_exact(x[0, i], x[1, i], x[2, i], x[3, i], y[i])
+        exact[i] = ground_truth.inverse_exact(x[0, i], x[1, i], x[2, i], x[3, i], y[i])
     t_exact = np.array([float(v) for v in exact])
-    forward = np.array([float(abs(v - reference.as_mpf(a))) for v, a in zip(exact, t0)])
+    forward = np.array([float(abs(v - ground_truth.as_mpf(a))) for v, a in zip(exact, t0)])
     m1, m2 = paper.tangents.kernel(NUMPY, *x)
     A = paper.cubic_coefficients.kernel(NUMPY, *x, y)[0]
     flat_end = (m1 == 0) | (m2 == 0)
@@ -327,7 +327,7 @@ def error_split(distribution, samples, seed=0, libm="correctly-rounded", progres
     for m in SPLIT_METHODS:
         with np.errstate(all="ignore"):
             t = table[m](x, y)
-        ulps = reference.ulp_errors(t, exact)
+        ulps = ground_truth.ulp_errors(t, exact)
         # The top 1% by error (ties broken by index, so the count is exact).
         worst = np.zeros(samples, dtype=bool)
         worst[np.argsort(-ulps, kind="stable")[:n_worst]] = True

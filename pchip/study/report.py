@@ -208,7 +208,7 @@ def _hypotheses_section(hyps, verdict):
 
 def _split_section(splits, over, rel):
     out = ["## 4. Beyond the paper: eps split into forward rounding and solver error", "",
-           "t* is the exact inverse (mpmath, `pchip.reference`) of the double y = PCHIP(t0). "
+           "t* is the exact inverse (mpmath, `pchip.study.ground_truth`) of the double y = PCHIP(t0). "
            "|t* - t0| is the forward rounding of y, the same for every solver; |t - t*| in ulps of t* is "
            "each solver's own error, exact (not rounded to whole ulps); 'correctly rounded' = at most 0.5 ulp "
            "from t*, i.e. t is a double nearest t*.", ""]

@@ -53,7 +53,7 @@ def _batch_counts(key, distribution, batch):
     limits = jnp.asarray([float(t) for t in THRESHOLDS])
     rows = []
     for solver in (paper_poly3, jax.vmap(paper_newton),
-                   lambda *a: pj.inverse_kernel(*a, "fast")):
+                   lambda *a: pj.inverse_unjitted(*a, "fast")):
         eps = jnp.abs(solver(x[0], x[1], x[2], x[3], y) - t0)
         rows.append(jnp.sum(eps[:, None] > limits[None, :], axis=0))
     return jnp.concatenate([roots] + rows).astype(jnp.int64)

@@ -6,8 +6,8 @@ The cases are PCHIP segments (x0, x1, x2, x3, y), in three sets of equal size:
 with y a few ulps from that end, y within ulps of a key, tiny spans far from
 zero, very unequal neighbouring steps, decreasing, subnormal and huge keys).
 The exact root t* of each (the exact PCHIP, tangents unrounded) comes from
-:func:`pchip.reference.inverse_exact` (mpmath, 60 digits); its correctly
-rounded double from :func:`pchip.exact.pchip_root` (integer arithmetic).
+:func:`pchip.study.ground_truth.inverse_exact` (mpmath, 60 digits); its correctly
+rounded double from :func:`pchip.exact_roots.pchip_root` (integer arithmetic).
 
 Each solver gets the segment in the form it takes:
 
@@ -28,7 +28,7 @@ rounded tangents, against t* -- no solver fed those doubles can do better.
 
 Per solver and set: the median, 99th percentile (quantiles of the sample,
 no interpolation) and maximum error in ulps of t* (the spacing of doubles at
-t*, :func:`pchip.reference.ulp_error`; inf where t* = 0 and the error
+t*, :func:`pchip.study.ground_truth.ulp_error`; inf where t* = 0 and the error
 exceeds 2^1024 of its 2^-1074 spacing), the
 share correctly rounded and within 1 ulp, and failures: no root, NaN, or t
 outside [0, 1].  Error statistics are over the solver's non-failed cases.
@@ -46,7 +46,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from .. import exact, paper, reference
+from .. import exact_roots, paper
+from . import ground_truth
 from .. import solver as inv
 from ..backend import NUMPY
 from . import correctly_rounded, ports
@@ -186,9 +187,9 @@ def solve_all(rows, progress=False):
             f = hermite[name]
             t = [_answer(f, args) for args in zip(x1.tolist(), x2.tolist(), m1.tolist(), m2.tolist(), y.tolist())]
             out[name] = np.array([np.nan if v is None else v for v in t], dtype=np.float64)
-    out[FLOOR] = np.array([exact.hermite_root(*args) for args in zip(x1, x2, m1, m2, y)])
-    out["t*"] = reference.inverse_exact_array(x0, x1, x2, x3, y)
-    out["correctly rounded"] = np.array([exact.pchip_root(*row) for row in zip(x0, x1, x2, x3, y)])
+    out[FLOOR] = np.array([exact_roots.hermite_root(*args) for args in zip(x1, x2, m1, m2, y)])
+    out["t*"] = ground_truth.inverse_exact_array(x0, x1, x2, x3, y)
+    out["correctly rounded"] = np.array([exact_roots.pchip_root(*row) for row in zip(x0, x1, x2, x3, y)])
     assert all(v.shape == (n,) for v in out.values())
     return out
 
@@ -201,7 +202,7 @@ def statistics(t, t_exact, t_rounded):
     outside = ~nan & ((t < 0) | (t > 1))
     ok = ~nan & ~outside
     n = max(t.size, 1)            # shares of no case are 0 %
-    errors = reference.ulp_errors(t[ok], t_exact[ok]) if ok.any() else np.array([])
+    errors = ground_truth.ulp_errors(t[ok], t_exact[ok]) if ok.any() else np.array([])
     row = {
         "cases": int(t.size),
         # quantiles without interpolation: the errors include inf (t* = 0, t > 0 beyond 2^-1074 * 2^1024)

@@ -145,8 +145,8 @@ def scalar_solvers():
     return {
         "newton": paper_newton,
         "analytic": paper_poly3,
-        "fast": lambda *a: pj.inverse_kernel(*a, "fast"),
-        "accurate": lambda *a: pj.inverse_kernel(*a, "accurate"),
+        "fast": lambda *a: pj.inverse_unjitted(*a, "fast"),
+        "accurate": lambda *a: pj.inverse_unjitted(*a, "accurate"),
     }
 
 

@@ -1,8 +1,8 @@
 """Writes pchip/_core/hard_cases.json: the inversions hardest for the certificate.
 
-Run ``python tests/make_hard_cases.py`` to regenerate (deterministic).  Each
+Run ``python scripts/make_hard_cases.py`` to regenerate (deterministic).  Each
 case carries the correctly rounded answer from the independent oracle
-(``tests/oracle.py``, integers and fractions only), so the file is ground
+(``tests/fraction_oracle.py``, integers and fractions only), so the file is ground
 truth that ``tests/test_certificate.py`` reads, as correct-rounding libraries
 commit their hard cases:
 
@@ -24,8 +24,8 @@ from pathlib import Path
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-import oracle  # noqa: E402
+sys.path.insert(0, str(HERE.parent / "tests"))          # the tests' independent oracle
+import fraction_oracle as oracle  # noqa: E402
 from test_whole_range import _ties_and_near_ties  # noqa: E402
 
 OUT = HERE.parent / "pchip" / "_core" / "hard_cases.json"
@@ -59,7 +59,7 @@ def main():
             bezier.append((p1x, p2x, x))
     data = {
         "about": "Hard cases of the certified inverse with the oracle's correctly rounded answers "
-                 "(tests/make_hard_cases.py writes it, tests/test_certificate.py reads it).",
+                 "(scripts/make_hard_cases.py writes it, tests/test_certificate.py reads it).",
         "pchip": [hexes(c) + [oracle.expected(*c).hex()] for c in pchip],
         "hermite": [hexes(c) + [oracle.expected_hermite(*c).hex()] for c in hermite],
         "bezier": [hexes(c) + [oracle.expected_bezier(*c).hex()] for c in bezier],

@@ -1,12 +1,12 @@
 """Worst error of each method per input family, in ulps of the exact root (exact measure).
 
-    python tests/accuracy_by_family.py [--quick]
+    python scripts/accuracy_by_family.py [--quick]
 
 Not a test (``make test`` asserts the bars; this prints the numbers): for
 each family the number of cases with y strictly inside the segment, and for
 ``fast`` and ``accurate`` (NumPy, and ``accurate`` in JAX) the largest
 |t - t*| in units of the spacing of the doubles around t*, from the exact
-oracle (``tests/oracle.py``), with the share of correctly rounded results.
+oracle (``tests/fraction_oracle.py``), with the share of correctly rounded results.
 """
 import argparse
 import sys
@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import oracle  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))          # the tests' independent oracle
+import fraction_oracle as oracle  # noqa: E402
 
 import jax  # noqa: E402
 

@@ -615,7 +615,7 @@ def ulp_distance(x0, x1, x2, x3, y, t, bits=1100, spacing="binade"):
     containing t*, i.e. b - a for the adjacent doubles a <= t* < b; 2^-1074
     for subnormal t*.  With it, a distance <= 1/2 means exactly that t is a
     double nearest t* (the same definition as
-    ``pchip.reference.ulp_spacing_exponent``).  ``spacing="nearest"``: the
+    ``pchip.study.ground_truth.ulp_spacing_exponent``).  ``spacing="nearest"``: the
     ``math.ulp`` of the double nearest t*; the two differ only for t* in the
     half ulp below a power of two, which rounds up to it.
 

@@ -1,0 +1,527 @@
+"""The JAX backend, private: everything :mod:`pchip.jax` re-exports, and the internals
+:class:`pchip.Spline` and :class:`pchip.CubicBezier` use with ``backend="jax"``
+(:func:`device_tables`, :func:`spline_inverse`, :func:`real_jax_array`).
+See :mod:`pchip.jax` for the user's documentation.
+"""
+from __future__ import annotations
+
+import functools
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+from jax import lax
+
+from . import exact_roots as _exact_roots  # noqa: E402
+from ._core.inversions import bezier_encoded  # noqa: E402
+from ._core import tangents as _tangents  # noqa: E402
+from ._core.css import bezier_slope, bezier_x  # noqa: E402
+from .backend import NUMPY  # noqa: E402
+from .fusible import reciprocal as _fusible_reciprocal  # noqa: E402
+from .hermite import hermite, hermite_derivative  # noqa: E402
+from .solver import DEFAULT_METHOD, check_method, check_monotone_tangents, inverse_hermite_on, inverse_on  # noqa: E402
+from .piecewise import InverseTables, curve_inverse  # noqa: E402
+from .validation import NotRealError, broadcast, check_finite, check_unit, real_array  # noqa: E402
+
+__all__ = ["X64_HELP", "require_x64", "JaxBackend", "BACKEND", "COMPILER_OPTIONS", "pchip_value", "inverse_unjitted", "inverse",
+           "inverse_hermite_unjitted", "inverse_hermite", "real_jax_array", "spline_inverse", "device_tables", "bezier_parameter_unjitted",
+           "bezier_parameter"]
+
+X64_HELP = ("pchip.jax computes in float64, but JAX's 64-bit mode is off: call "
+            "jax.config.update('jax_enable_x64', True) at the start of your program, "
+            "or run the call inside `with jax.enable_x64(True):`")
+
+
+def require_x64():
+    """Raise RuntimeError (saying how to enable it) unless JAX's 64-bit mode is on."""
+    if jax.dtypes.canonicalize_dtype(jnp.float64) != jnp.float64:
+        raise RuntimeError(X64_HELP)
+
+
+_SIGN_OFF = 0x7FFFFFFFFFFFFFFF
+
+
+def _bits(v):
+    """The IEEE bit pattern of float64 ``v`` as int64, sign bit cleared (|v|)."""
+    return lax.bitcast_convert_type(v, jnp.int64) & _SIGN_OFF
+
+
+def _from_bits(bits):
+    return lax.bitcast_convert_type(bits, jnp.float64)
+
+
+def _pow2(k):
+    """2.0 ** k for integer arrays -1022 <= k <= 1023, built from the exponent bits.
+
+    (``ldexp`` is a ``pow`` call in JAX; this is two integer operations.)
+    """
+    return _from_bits((k.astype(jnp.int64) + 1023) << 52)
+
+
+def _from_mantissa(v, bits, scale):
+    """sign(v) * m * scale, m = ``bits`` read as an integer: for a subnormal v
+    (bits < 2^52; zero keeps either way) that is v * scale * 2^1074, exactly."""
+    rebuilt = bits.astype(jnp.float64) * scale
+    return jnp.where(jnp.signbit(v), -rebuilt, rebuilt)
+
+
+def _times_pow2(k, *values):
+    """Each value times 2^k (integer array, |k| <= 2044), exact where the result is normal.
+
+    Two factors let k exceed the exponent range; a subnormal value m 2^-1074
+    (m its integer mantissa) scaled up is rebuilt as (m 2^-52) 2^(k - 1022),
+    a product of normal doubles.
+    """
+    k = jnp.clip(k, -2044, 2044)
+    half = k // 2
+    f1, f2 = _pow2(half), _pow2(k - half)
+    up = k > 0          # scaled down, a subnormal stays subnormal
+    f_sub = _pow2(jnp.where(up, k, 1) - 1022)
+    out = []
+    for v in values:
+        bits = _bits(v)
+        rebuilt = _from_mantissa(v, bits, 2.0 ** -52) * f_sub
+        out.append(jnp.where(up & (bits < 2 ** 52), rebuilt, v * f1 * f2))
+    return tuple(out)
+
+
+def _ordered(v):
+    """An int64 key with the order of the doubles (-0 == +0), subnormals included."""
+    bits = lax.bitcast_convert_type(v, jnp.int64)
+    return jnp.where(bits < 0, -(bits & _SIGN_OFF), bits)
+
+
+def _on_host_float64(on_host, shape, operands):
+    """``on_host(*operands)`` (NumPy in, a float64 array of ``shape`` out) through
+    ``jax.pure_callback``.  The result crosses as 32-bit words: under a scoped
+    jax.enable_x64 the callback's thread runs with 64-bit mode off and would
+    narrow a float64 result to float32."""
+    def words(*arrays):
+        t = np.asarray(on_host(*arrays), dtype=np.float64)
+        return np.ascontiguousarray(t).view(np.uint32).reshape(t.shape + (2,))   # (0-d: 1-d first)
+
+    out = jax.pure_callback(words, jax.ShapeDtypeStruct(tuple(shape) + (2,), jnp.uint32), *operands,
+                            vmap_method="broadcast_all")
+    return lax.bitcast_convert_type(out, jnp.float64)
+
+
+class JaxBackend:
+    """The solver's primitives in JAX (see :mod:`pchip.backend`), for XLA:CPU's sake:
+
+    * **Divisions** are written a * (1 / b), and the double-double tangents'
+      reciprocal is built from multiply-adds (:mod:`pchip.fusible`): XLA
+      will not duplicate a quotient into several consumers, so a / b used
+      more than once ends a fused loop.
+    * **Subnormals.**  XLA:CPU flushes subnormal operands and results to
+      zero, so magnitudes and order are read from the bit patterns, and a
+      subnormal input is rebuilt from its integer mantissa when scaled up.
+    * **The exact fallback** runs on the host through ``jax.pure_callback``,
+      inside a ``lax.cond`` taken only when some element is undecided.
+    """
+
+    name = "jax"
+    xp = jnp
+    where = staticmethod(jnp.where)
+    clip = staticmethod(jnp.clip)
+    abs = staticmethod(jnp.abs)
+    sqrt = staticmethod(jnp.sqrt)
+    maximum = staticmethod(jnp.maximum)
+    minimum = staticmethod(jnp.minimum)
+    isfinite = staticmethod(jnp.isfinite)
+    isnan = staticmethod(jnp.isnan)
+    isinf = staticmethod(jnp.isinf)
+    nextafter = staticmethod(jnp.nextafter)
+    logical_not = staticmethod(jnp.logical_not)
+    exponent_where = staticmethod(jnp.where)
+    reciprocal_fused = staticmethod(_fusible_reciprocal)
+    #: XLA folds (1 + v) - 1 to v, which would cancel TwoSum's error term.
+    opaque = staticmethod(lax.optimization_barrier)
+
+    @staticmethod
+    def log(v):
+        """log(v), subnormal v included (XLA reads it as 0): log(m) - 1074 ln 2 from its mantissa m."""
+        bits = _bits(v)
+        subnormal = (bits > 0) & (bits < 2 ** 52) & ~jnp.signbit(v)
+        rebuilt = jnp.log(jnp.where(subnormal, bits.astype(jnp.float64), 1.0)) - 1074 * np.log(2.0)
+        return jnp.where(subnormal, rebuilt, jnp.log(v))
+
+    @staticmethod
+    def searchsorted(sorted_keys, v):
+        """On the doubles' ordered bit patterns (XLA compares subnormals as 0): a binary
+        search that converts only the keys it visits, O(log n) per query, where converting
+        the whole table first would make one query cost a pass over every key."""
+        sorted_keys = jnp.asarray(sorted_keys)
+        n = sorted_keys.shape[0]
+        target = _ordered(jnp.asarray(v))
+
+        def step(_, bounds):
+            lo, hi = bounds
+            mid = (lo + hi) // 2
+            below = _ordered(sorted_keys[jnp.minimum(mid, n - 1)]) < target     # side="left"
+            active = lo < hi
+            return jnp.where(active & below, mid + 1, lo), jnp.where(active & ~below, mid, hi)
+
+        bounds = (jnp.zeros(target.shape, jnp.int64), jnp.full(target.shape, n, jnp.int64))
+        return lax.fori_loop(0, int(n).bit_length(), step, bounds)[0]
+
+    @staticmethod
+    def divide(a, b):
+        return a * (1.0 / b)
+
+    @staticmethod
+    def reciprocal(v):
+        return 1.0 / v
+
+
+    @staticmethod
+    def some(mask):
+        """Traced: a branch cannot be skipped, so always True."""
+        return True
+
+    @staticmethod
+    def every(mask):
+        return False
+
+    @staticmethod
+    def frexp(v):
+        """(m, e), v = m 2^e with 1/2 <= |m| < 1, from the bits; 0, subnormal (read
+        as 0, as XLA does), inf and NaN give e = 0."""
+        raw = lax.bitcast_convert_type(v, jnp.int64)
+        biased = (raw & _SIGN_OFF) >> 52
+        normal = (biased > 0) & (biased < 2047)
+        m = _from_bits((raw & ~(0x7FF << 52)) | (1022 << 52))
+        return (jnp.where(normal, m, jnp.where(biased == 0, 0.0 * v, v)),
+                jnp.where(normal, biased - 1022, 0))
+
+    @staticmethod
+    def ldexp(v, k):
+        """v 2^k for normal v (|k| <= 2044), exact where the result is normal: two
+        factors built from exponent bits (XLA's own ldexp is a pow call)."""
+        k = jnp.clip(k, -2044, 2044)
+        half = k // 2
+        return v * _pow2(half) * _pow2(k - half)
+
+    @staticmethod
+    def less(a, b):
+        return _ordered(a) < _ordered(b)
+
+    @staticmethod
+    def less_equal(a, b):
+        return _ordered(a) <= _ordered(b)
+
+    @staticmethod
+    def equal(a, b):
+        return _ordered(a) == _ordered(b)
+
+    @staticmethod
+    def rescale(x1, x2, *others):
+        """Data above 2^1000 times 2^-64, below 2^-960 times 2^128 (exact), else as is."""
+        big = jnp.maximum(_bits(x1), _bits(x2))
+        down = big > _bits(jnp.float64(2.0 ** 1000))
+        up = big < _bits(jnp.float64(2.0 ** -960))
+        factor = jnp.where(down, 2.0 ** -64, jnp.where(up, 2.0 ** 128, 1.0))
+        out = []
+        for v in (x1, x2) + others:
+            bits = _bits(v)
+            rebuilt = _from_mantissa(v, bits, 2.0 ** -946)   # m 2^-1074 2^128
+            out.append(jnp.where(up & (bits < 2 ** 52), rebuilt, v * factor))
+        return tuple(out), down
+
+    @staticmethod
+    def normalise(x1, x2, *others):
+        """Times 2^-e so that max(|x1|, |x2|) is in [1/2, 1), then oriented (x2 >= x1)."""
+        big = jnp.maximum(_bits(x1), _bits(x2))
+        biased = big >> 52
+        e_sub = (_bits(big.astype(jnp.float64)) >> 52) - 1022 - 1074
+        e = jnp.where(biased == 0, e_sub, biased - 1022)
+        e = jnp.where((big > 0) & (biased < 2047), e, 0)
+        scaled = _times_pow2(-e, x1, x2, *others)
+        sign = jnp.where(scaled[1] < scaled[0], -1.0, 1.0)
+        return tuple(sign * v for v in scaled)
+
+    @staticmethod
+    def host_fix(encoded, fix, args):
+        """Settle the undecided inversions (``encoded < 0``) on the host by ``fix``.
+
+        One array carries both the results and the undecided flags (see
+        :func:`pchip.solver.inverse_on`), so that XLA fuses the solver into one
+        loop.  The callback runs on a thread of XLA's, whose CPU flags flush
+        subnormal operands: :mod:`pchip.exact_roots` reads its inputs from their
+        bits with integer operations only, and only copies are made here.
+        """
+        def on_host(encoded, *args):
+            return NUMPY.host_fix(np.asarray(encoded), fix, [np.asarray(a) for a in args])
+
+        return lax.cond(jnp.any(encoded < 0), functools.partial(_on_host_float64, on_host, encoded.shape),
+                        lambda operands: operands[0], (encoded,) + tuple(args))
+
+
+BACKEND = JaxBackend()
+
+
+def _tangent(d_prev, d_next):
+    """The solver's threshold-free monotone harmonic tangent (differentiable)."""
+    return _tangents.harmonic(jnp, d_prev, d_next)
+
+
+def pchip_value(x0, x1, x2, x3, t):
+    """PCHIP with the solver's (threshold-free) tangents, differentiable."""
+    m1 = _tangent(x1 - x0, x2 - x1)
+    m2 = _tangent(x2 - x1, x3 - x2)
+    return hermite(x1, x2, m1, m2, t)
+
+
+@functools.partial(jax.custom_jvp, nondiff_argnums=(5,))
+def inverse_unjitted(x0, x1, x2, x3, y, method):
+    """The inverse on float64 arrays of one shape, unjitted and unchecked (to
+    trace inside a caller's loop), differentiable by the implicit function theorem."""
+    require_x64()
+    return inverse_on(BACKEND, x0, x1, x2, x3, y, method=method)
+
+
+@inverse_unjitted.defjvp
+def _inverse_jvp(method, primals, tangents):
+    x0, x1, x2, x3, y = primals
+    dx0, dx1, dx2, dx3, dy = tangents
+    t = inverse_unjitted(x0, x1, x2, x3, y, method)
+    value = functools.partial(pchip_value, t=t)
+    _, dP = jax.jvp(value, (x0, x1, x2, x3), (dx0, dx1, dx2, dx3))
+    m1 = _tangent(x1 - x0, x2 - x1)
+    m2 = _tangent(x2 - x1, x3 - x2)
+    return t, _implicit_dt(x1, x2, m1, m2, y, t, dy, dP)
+
+
+def _implicit_dt(x1, x2, m1, m2, y, t, dy, dP):
+    """dt = (dy - dP) / P'(t) from P(t) = y (implicit function theorem); 0 where
+    y is clamped (outside the segment) or x1 == x2."""
+    slope = hermite_derivative(x1, x2, m1, m2, t)
+    # Ordered from the bits: XLA reads a subnormal y as 0, which is not inside (0, x2).
+    up = BACKEND.less(x1, x2)
+    lo, hi = jnp.where(up, x1, x2), jnp.where(up, x2, x1)
+    inside = BACKEND.less(lo, y) & BACKEND.less(y, hi)
+    # One factor on (dy - dP), so that reverse mode carries it too: 1 / P'(t)
+    # inside, 0 where clamped, NaN where y or t is NaN (a NaN branch of a
+    # `where` on the tangents would not be linear, and grad would drop it).
+    factor = jnp.where(inside, 1.0 / jnp.where(inside, slope, 1.0), 0.0)
+    factor = jnp.where(jnp.isnan(y) | jnp.isnan(t), jnp.nan, factor)
+    return (dy - dP) * factor
+
+
+#: XLA:CPU vectorises 4 doubles wide by default; the solver is one long fused
+#: loop of arithmetic, and 8-wide (AVX-512, where the CPU has it) runs it
+#: faster (the direct and "inside a user's jit" rows of benchmarks/run.py).
+#: Other backends ignore the option.  JAX
+#: accepts compiler options only on the outermost jit, so the public functions
+#: below use them when called on concrete arrays and trace plainly otherwise
+#: (inside a user's jit, grad or vmap).
+COMPILER_OPTIONS = {"xla_cpu_prefer_vector_width": 512}
+
+
+def _jit_outermost(static_argnames):
+    """``jax.jit`` with COMPILER_OPTIONS where the call is the outermost jit.
+
+    The decorated function dispatches on its arguments: concrete arrays go to
+    the jit with the options, tracers (a user's jit, grad or vmap) to a plain
+    one.  Both are kept as ``.top_level`` and ``.nested``.
+    """
+    def decorate(function):
+        top_level = jax.jit(function, static_argnames=static_argnames,
+                            compiler_options=COMPILER_OPTIONS)
+        nested = jax.jit(function, static_argnames=static_argnames)
+
+        @functools.wraps(function)
+        def call(*args, **kwargs):
+            leaves = jax.tree_util.tree_leaves((args, kwargs))
+            traced = any(isinstance(leaf, jax.core.Tracer) for leaf in leaves)
+            return (nested if traced else top_level)(*args, **kwargs)
+
+        call.top_level, call.nested = top_level, nested
+        return call
+    return decorate
+
+
+def real_jax_array(name, a):
+    """``a`` as a float64 JAX array; TypeError naming ``name`` unless it is real
+    (RuntimeError when JAX's 64-bit mode is off, see :func:`require_x64`)."""
+    require_x64()
+    if isinstance(a, (jax.Array, jax.core.Tracer)):
+        if not (jnp.issubdtype(a.dtype, jnp.floating) or jnp.issubdtype(a.dtype, jnp.integer)
+                or a.dtype == jnp.bool_):
+            raise NotRealError(f"{name} must be a real number or an array of real numbers, got dtype {a.dtype}")
+        return jnp.asarray(a, dtype=jnp.float64)
+    return jnp.asarray(real_array(name, a), dtype=jnp.float64)
+
+
+def _float64_broadcast(names, arrays):
+    """Float64 JAX arrays of one shape; TypeError naming an argument that is not real."""
+    return broadcast(names, [real_jax_array(n, a) for n, a in zip(names, arrays)], jnp)
+
+
+@_jit_outermost("method")
+def _inverse_jit(x0, x1, x2, x3, y, method):
+    return inverse_unjitted(x0, x1, x2, x3, y, method)
+
+
+def inverse(x0, x1, x2, x3, y, *, method: str = DEFAULT_METHOD) -> jax.Array:
+    """Inverse PCHIP in JAX (float64): t in [0, 1] with PCHIP(x0, x1, x2, x3, t) = y.
+
+    The same solver as :func:`pchip.inverse`, jit-compiled, usable inside a
+    user's ``jit``, ``vmap`` and ``grad`` (a ``custom_jvp`` gives the implicit
+    derivatives dt/dy = 1 / P'(t), dt/dx_i = -(dP/dx_i) / P'(t)).
+
+    Parameters
+    ----------
+    x0, x1, x2, x3, y : float, array_like or jax.Array
+        The keys and the value to invert (real; they broadcast).
+    method : {"accurate", "fast"}, keyword-only
+        ``"accurate"`` (the default) returns the same doubles as NumPy; its
+        rare undecided inversions are settled on the host (``pure_callback``).
+
+    Returns
+    -------
+    jax.Array
+        t, float64, of the broadcast shape.
+
+    Raises
+    ------
+    RuntimeError
+        JAX's 64-bit mode is off (the message says how to turn it on).
+    TypeError
+        An argument is not real.
+    ValueError
+        An unknown ``method``.
+
+    Examples
+    --------
+    >>> import jax
+    >>> import pchip.jax as pj
+    >>> with jax.enable_x64(True):
+    ...     t = pj.inverse(0.0, 1.0, 2.0, 3.0, 1.25)
+    ...     dt_dy = jax.grad(lambda y: pj.inverse(0.0, 1.0, 2.0, 3.0, y))(1.25)
+    >>> float(t), float(dt_dy)
+    (0.25, 1.0)
+    """
+    check_method(method)
+    args = _float64_broadcast(("x0", "x1", "x2", "x3", "y"), (x0, x1, x2, x3, y))
+    return _inverse_jit(*args, method=method)
+
+
+@functools.partial(jax.custom_jvp, nondiff_argnums=(5,))
+def inverse_hermite_unjitted(x1, x2, m1, m2, y, method):
+    """The per-segment inverse, differentiable by the implicit function theorem."""
+    return inverse_hermite_on(BACKEND, x1, x2, m1, m2, y, method=method)
+
+
+@inverse_hermite_unjitted.defjvp
+def _hermite_inverse_jvp(method, primals, tangents):
+    x1, x2, m1, m2, y = primals
+    t = inverse_hermite_unjitted(x1, x2, m1, m2, y, method)
+    _, dP = jax.jvp(functools.partial(hermite, t=t), (x1, x2, m1, m2), tangents[:4])
+    return t, _implicit_dt(x1, x2, m1, m2, y, t, tangents[4], dP)
+
+
+def _inverse_hermite_on_jax(be, x1, x2, m1, m2, y, method):
+    return inverse_hermite_unjitted(x1, x2, m1, m2, y, method)
+
+
+@_jit_outermost("method")
+def _inverse_hermite_jit(x1, x2, m1, m2, y, method):
+    return inverse_hermite_unjitted(x1, x2, m1, m2, y, method)
+
+
+def inverse_hermite(x1, x2, m1, m2, y, *, method=DEFAULT_METHOD):
+    """:func:`pchip.inverse_hermite` in JAX (the same doubles with ``"accurate"``).
+
+    The tangents are checked as NumPy checks them where they are concrete;
+    inside a user's jit they cannot be, and a non-monotone segment gives a
+    meaningless t."""
+    check_method(method)
+    args = _float64_broadcast(("x1", "x2", "m1", "m2", "y"), (x1, x2, m1, m2, y))
+    if not any(isinstance(a, jax.core.Tracer) for a in args[:4]):
+        check_monotone_tangents(*(np.asarray(a) for a in args[:4]))
+    return _inverse_hermite_jit(*args, method=method)
+
+
+def device_tables(tables):
+    """The :class:`~pchip.piecewise.InverseTables` as float64 JAX arrays on the default
+    device (:meth:`pchip.Spline.inverse` keeps them between calls)."""
+    require_x64()
+    return InverseTables(*(jax.device_put(jnp.asarray(a)) for a in tables))
+
+
+@_jit_outermost(("method", "log", "uniform", "decreasing"))
+def spline_inverse(tables, y, method="accurate", log=False, uniform=True, decreasing=False):
+    """:meth:`pchip.Spline.inverse` in JAX (``backend="jax"``)."""
+    require_x64()
+    tables = InverseTables(*(jnp.asarray(a) for a in tables))
+    return curve_inverse(BACKEND, tables, jnp.asarray(y, dtype=jnp.float64), method=method, log=log,
+                         uniform=uniform, decreasing=decreasing, hermite_solver=_inverse_hermite_on_jax)
+
+
+@jax.custom_jvp
+def bezier_parameter_unjitted(p1x, p2x, x):
+    """The certified CSS timing-function inverse (:mod:`pchip.bezier`: the one
+    certificate of :mod:`pchip._core`), traced in JAX; differentiable:
+    dt = (dx - dx/dp1x dp1x - dx/dp2x dp2x) / x'(t)."""
+    encoded = bezier_encoded(BACKEND, p1x, p2x, x, True)
+    return BACKEND.host_fix(encoded, _exact_roots.bezier_roots, (p1x, p2x, x))
+
+
+@bezier_parameter_unjitted.defjvp
+def _bezier_parameter_jvp(primals, tangents):
+    p1x, p2x, x = primals
+    t = bezier_parameter_unjitted(p1x, p2x, x)
+    dp1x, dp2x, dx = tangents
+    _, dcurve = jax.jvp(lambda a, b: bezier_x(a, b, t), (p1x, p2x), (dp1x, dp2x))
+    slope = bezier_slope(p1x, p2x, t)
+    safe = jnp.where(slope > 0, slope, 1.0)
+    return t, jnp.where(slope > 0, (dx - dcurve) / safe, 0.0)
+
+
+@_jit_outermost(())
+def _bezier_parameter_jit(p1x, p2x, x):
+    return bezier_parameter_unjitted(p1x, p2x, x)
+
+
+def bezier_parameter(p1x, p2x, x) -> jax.Array:
+    """:meth:`pchip.CubicBezier.parameter` in JAX: the correctly rounded t with x(t) = x.
+
+    Parameters
+    ----------
+    p1x, p2x : float, array_like or jax.Array
+        The control points' x coordinates, in [0, 1].
+    x : float, array_like or jax.Array
+        Input progress, in [0, 1].  Arguments are checked when concrete;
+        inside a user's jit they cannot be, and values outside [0, 1] give
+        meaningless t (NaN control points give NaN).
+
+    Returns
+    -------
+    jax.Array
+        t, float64, the same doubles as NumPy's; differentiable (a
+        ``custom_jvp``, implicit function theorem; 0 where x'(t) = 0).
+
+    Raises
+    ------
+    RuntimeError
+        JAX's 64-bit mode is off (the message says how to turn it on).
+    ValueError
+        A concrete p1x, p2x or x outside [0, 1].
+
+    Examples
+    --------
+    >>> import jax
+    >>> import pchip.jax as pj
+    >>> with jax.enable_x64(True):
+    ...     t = pj.bezier_parameter(0.0, 1.0, 0.5)
+    >>> float(t)
+    0.5
+    """
+    args = _float64_broadcast(("p1x", "p2x", "x"), (p1x, p2x, x))
+    for name, a in zip(("p1x", "p2x", "x"), args):
+        if not isinstance(a, jax.core.Tracer):
+            # NaN progress gives NaN; a control point must be a number (CubicBezier's words)
+            if name != "x":
+                check_finite(name, a)
+            check_unit(name, a, allow_nan=name == "x")
+    return _bezier_parameter_jit(*args)
