@@ -220,3 +220,20 @@ def test_the_layout_page_names_every_study_module():
             assert f"`{path.parent.relative_to(ROOT).as_posix()}/`" in text or path.parent == PACKAGE / "study", path
             continue
         assert f"`{path.relative_to(ROOT).as_posix()}`" in text or f"`{path.name}`" in text, path
+
+
+def test_the_tests_map_names_every_module_and_every_test_file():
+    """tests/README.md maps each module to the tests that cover it: a module or a test file
+    added, moved or deleted must be placed on the map."""
+    text = (ROOT / "tests" / "README.md").read_text()
+    for path in sorted(PACKAGE.rglob("*.py")):
+        rel = path.relative_to(ROOT).as_posix()
+        folder = path.parent.relative_to(ROOT).as_posix()
+        if path.name == "__init__.py":
+            assert f"`{folder}/`" in text or f"`{path.parent.name}/`" in text or path.parent == PACKAGE, rel
+            continue
+        named = f"`{rel}`" in text or f"`{path.name}`" in text or f"`{path.stem}`" in text
+        assert named or f"`{folder}/`" in text or f"`{path.parent.name}/`" in text, rel
+    for path in sorted((ROOT / "tests").glob("test_*.py")):
+        assert f"`{path.name}`" in text, path.name
+    assert not list((ROOT / "tests").glob("make_*.py")), "scripts belong in scripts/"
