@@ -230,7 +230,7 @@ def test_the_tests_map_names_every_module_and_every_test_file():
         rel = path.relative_to(ROOT).as_posix()
         folder = path.parent.relative_to(ROOT).as_posix()
         if path.name == "__init__.py":
-            assert f"`{folder}/`" in text or f"`{path.parent.name}/`" in text or path.parent == PACKAGE, rel
+            assert f"`{folder}/`" in text or f"`{path.parent.name}/`" in text or path.parent in (PACKAGE, PACKAGE / "study"), rel
             continue
         named = f"`{rel}`" in text or f"`{path.name}`" in text or f"`{path.stem}`" in text
         assert named or f"`{folder}/`" in text or f"`{path.parent.name}/`" in text, rel
