@@ -28,7 +28,7 @@ from .hermite import power_coefficients
 from .validation import check_order, real_array
 
 __all__ = ["PiecewisePolynomial", "from_cubics", "from_hermite", "scipy_shape", "check_extrapolate", "horner",
-           "periodic_integral", "bisect_doubles", "continued_roots", "MAX_ANTIDERIVATIVE_ORDER"]
+           "periodic_integral", "bisect_doubles", "continued_roots", "shift_polynomial", "MAX_ANTIDERIVATIVE_ORDER"]
 
 #: The largest ``nu`` an antiderivative takes: its degree grows by nu, and beyond
 #: this its coefficients (divided by (degree + 1)!) are below every double anyway.
@@ -91,8 +91,8 @@ def _integrate(c, constant):
     return np.concatenate([c / powers, constant[None]], axis=0)
 
 
-def _shift(c, by):
-    """Coefficients in s' = s - by of the polynomial c in s (a Taylor shift)."""
+def shift_polynomial(c, by):
+    """Coefficients in s' = s - by of the polynomial c in s (a Taylor shift), highest degree first."""
     out = []
     current = c
     for j in range(c.shape[0]):
@@ -104,6 +104,17 @@ def _shift(c, by):
 def _negative(nu):
     """A negative integer order (SciPy's derivative(-k) is antiderivative(k), and back)."""
     return isinstance(nu, (int, np.integer)) and not isinstance(nu, (bool, np.bool_)) and nu < 0
+
+
+def _bernstein(c):
+    """Bernstein coefficients on [0, 1] of the polynomials c (highest degree first, along axis 0)."""
+    n = c.shape[0] - 1
+    a = c[::-1]                                       # a[i]: the coefficient of t^i
+    out = np.zeros_like(a)
+    for k in range(n + 1):
+        for i in range(k + 1):
+            out[k] = out[k] + a[i] * (math.comb(k, i) / math.comb(n, i))
+    return out
 
 
 def _divided(values, h, times):
@@ -175,7 +186,8 @@ def continued_roots(c, knot, h, start, direction, end_value, targets):
         if float(horner(derivatives[1], np.array(r - gap))) * float(horner(derivatives[1], np.array(r + gap))) < 0:
             turns.append(r)
     biggest = direction * np.finfo(float).max
-    turn = knot + h * min(turns, key=lambda r: abs(r - start)) if turns else math.inf
+    with np.errstate(over="ignore", invalid="ignore"):     # a turn beyond the doubles is no turn
+        turn = float(knot + h * min(turns, key=lambda r: abs(r - start))) if turns else math.inf
     far = turn if math.isfinite(turn) else biggest
     end = knot + h * start
     with np.errstate(invalid="ignore"):
@@ -200,21 +212,20 @@ def continued_roots(c, knot, h, start, direction, end_value, targets):
 
 
 def periodic_integral(integral, a, b, start, end):
-    """SciPy's periodic integral over [a, b] from ``integral(a, b)`` on one period [start, end]
-    (NaN for an infinite bound, as SciPy's)."""
+    """The integral over [a, b] of a curve repeating [start, end], from ``integral(p, q)`` on
+    start <= p <= q <= end: whole periods plus the two ends, each bound reduced modulo the period
+    on its own (SciPy reduces b - a, whose rounding loses the rest for bounds far apart); NaN for
+    an infinite bound, as SciPy's."""
     a, b, start, end = float(a), float(b), float(start), float(end)
     if not (math.isfinite(a) and math.isfinite(b)):
         return integral(math.nan, math.nan)
     if b < a:
         return -periodic_integral(integral, b, a, start, end)
     period = end - start
-    whole, left = divmod(b - a, period)
-    total = whole * integral(start, end) if whole > 0 else 0.0
-    a = start + (a - start) % period
-    b = a + left
-    if b <= end:
-        return total + integral(a, b)
-    return total + integral(a, end) + integral(start, start + b - end)
+    ka, ra = divmod(a - start, period)
+    kb, rb = divmod(b - start, period)
+    total = integral(start, start + rb) - integral(start, start + ra)
+    return total + (kb - ka) * integral(start, end) if kb != ka else total
 
 
 class PiecewisePolynomial:
@@ -385,9 +396,11 @@ class PiecewisePolynomial:
             raise ValueError("inverse needs a scalar curve (one value per u)")
         y = real_array("y", y)
         if self._monotone is None:
-            values = np.array([self._evaluate(np.array(v), "hold") for v in self.x])
-            d = np.diff(values)
-            self._monotone = bool((np.all(d >= 0) or np.all(d <= 0)) and self._monotone_pieces())
+            with np.errstate(invalid="ignore", over="ignore"):
+                values = np.asarray(self._evaluate(self.x, "hold"), dtype=float)
+            up = bool(np.all(values[1:] >= values[:-1]))          # comparisons: values may be +-inf
+            down = bool(np.all(values[1:] <= values[:-1]))
+            self._monotone = bool((up or down) and not np.any(np.isnan(values)) and self._monotone_pieces())
             self._ends = values[0], values[-1]
         if not self._monotone:
             raise ValueError("inverse needs a monotone curve: this one changes direction")
@@ -422,9 +435,15 @@ class PiecewisePolynomial:
         return out if out.ndim else float(out)
 
     def _monotone_pieces(self):
-        """No piece's derivative changes sign strictly inside it (in t, where every piece is [0, 1])."""
+        """No piece's derivative changes sign strictly inside it (in t, where every piece is [0, 1]).
+
+        A piece whose derivative has Bernstein coefficients of one sign cannot change sign (the
+        polynomial lies in their convex hull): all at once; the others' roots one by one."""
         dc = _derive(self._t)[..., 0]
-        for k in range(self._t.shape[1]):
+        with np.errstate(over="ignore", invalid="ignore"):
+            bernstein = _bernstein(dc)
+        certain = np.all(bernstein >= 0, axis=0) | np.all(bernstein <= 0, axis=0)
+        for k in np.flatnonzero(~certain):
             coefficients = np.trim_zeros(dc[:, k], "f")
             if coefficients.size <= 1:
                 continue
@@ -452,7 +471,7 @@ def from_cubics(knots, cubics, keys, extrapolate, trailing=None, axis=0):
     c = np.asarray(cubics, dtype=float)
     c = c.reshape(c.shape[:2] + (-1,)) if c.ndim == 2 else c.reshape(c.shape[:2] + (math.prod(c.shape[2:]),))
     keys = np.asarray(keys, dtype=float).reshape(np.shape(keys)[0], -1)
-    outer = {True: (c[:, 0], _shift(c[:, -1], 1.0)), "hold": (keys[:1], keys[-1:])}
+    outer = {True: (c[:, 0], shift_polynomial(c[:, -1], 1.0)), "hold": (keys[:1], keys[-1:])}
     return PiecewisePolynomial(c, knots, outer, extrapolate, trailing, axis)
 
 

@@ -52,6 +52,7 @@ keys) are computed once, at construction.
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -59,7 +60,7 @@ from numpy.typing import ArrayLike
 from .backend import NUMPY
 from .hermite import PAPER_EPS, TANGENT_RULES, hermite, power_coefficients, power_coefficients_rounded
 from ._core import compiled, tangents
-from .polynomial_curve import (bisect_doubles, check_extrapolate, continued_roots, from_cubics, horner, periodic_integral,
+from .polynomial_curve import (bisect_doubles, check_extrapolate, continued_roots, from_cubics, horner, shift_polynomial, periodic_integral,
                                scalar_bound, scipy_shape)
 from .piecewise import InverseTables, curve_inverse, curve_parameter, locate
 from .solver import DEFAULT_METHOD, check_method, inverse_hermite_on
@@ -489,7 +490,13 @@ class Spline:
             if ta == 0.0 and tb == 1.0:              # halves first: x1 + x2 may overflow where the mean does not
                 mean = np.where(np.isfinite(x1 + x2), (x1 + x2) / 2.0, x1 / 2.0 + x2 / 2.0)
                 return h * (mean + np.where(np.isfinite(m1 - m2), (m1 - m2) / 12.0, m1 / 12.0 - m2 / 12.0))
-            primitive = np.stack(np.broadcast_arrays(*(self._cubic_at(k) / np.array([4.0, 3.0, 2.0, 1.0]).reshape(
+            cubic = self._cubic_at(k)
+            if (a + b) / 2.0 > float(self.knots[k]) + h / 2.0:
+                # Nearer the right knot: expand there, so that t - 1 = (u - u_(k+1)) / h keeps the
+                # bounds' digits (t itself, near 1, would round them away before P(tb) - P(ta) cancels).
+                cubic = shift_polynomial(cubic, 1.0)
+                ta, tb = ((v - float(self.knots[k + 1])) / h for v in (a, b))
+            primitive = np.stack(np.broadcast_arrays(*(cubic / np.array([4.0, 3.0, 2.0, 1.0]).reshape(
                 (4,) + (1,) * np.ndim(x1))), np.zeros_like(x1)))
             return h * (horner(primitive, tb) - horner(primitive, ta))
 
@@ -599,7 +606,9 @@ class Spline:
         y = np.asarray(y, dtype=float)
         out = np.full(y.shape, np.nan)
         with np.errstate(divide="ignore", invalid="ignore"):
-            target = np.where(y > 0, np.log(np.where(y > 0, y, 1.0)), np.nan) if self.log else y
+            # LPCHIP: y = 0 is exp's limit at -inf (reached beyond the doubles where the branch decays)
+            target = np.where(y > 0, np.log(np.where(y > 0, y, 1.0)), np.where(y == 0, -np.inf, np.nan)) \
+                if self.log else y
         keys = self._keys
         increasing = keys[-1] >= keys[0]
         right = (target > keys[-1]) == increasing
@@ -724,11 +733,28 @@ class _LogDerivative:
         return self._curve if nu == self._nu else _LogDerivative(self._curve, self._nu - nu)
 
     def integrate(self, a, b, extrapolate=None):
-        """The integral over [a, b]: the curve's derivative of order nu - 1 at b minus at a."""
+        """The integral over [a, b]: the curve's derivative of order nu - 1 at the bounds, where it is
+        continuous (held: the bounds clipped to the knots, where the derivative is 0 beyond;
+        periodic: whole periods plus the rest, each within one period)."""
         a, b = (scalar_bound(name, v) for name, v in (("a", a), ("b", b)))
+        mode = self._curve._mode(extrapolate)
+        lo, hi = float(self._curve.knots[0]), float(self._curve.knots[-1])
+
+        def inside(p, q):                            # p <= q within [lo, hi]: F(q) - F(p)
+            with np.errstate(invalid="ignore"):
+                return self._curve(q, nu=self._nu - 1, extrapolate=False) - \
+                    self._curve(p, nu=self._nu - 1, extrapolate=False)
+        if mode == "periodic":
+            return periodic_integral(inside, a, b, lo, hi)
+        if mode == "hold" and self._nu >= 1:
+            if math.isnan(a) or math.isnan(b):
+                return math.nan
+            if a == b:
+                return 0.0 if math.isfinite(a) else math.nan
+            sign, (p, q) = (1.0, (a, b)) if a <= b else (-1.0, (b, a))
+            return sign * inside(min(max(p, lo), hi), min(max(q, lo), hi))
         with np.errstate(invalid="ignore"):
-            return self._curve(b, nu=self._nu - 1, extrapolate=extrapolate) - \
-                self._curve(a, nu=self._nu - 1, extrapolate=extrapolate)
+            return self._curve(b, nu=self._nu - 1, extrapolate=mode) - self._curve(a, nu=self._nu - 1, extrapolate=mode)
 
 
 def _negative_order(nu):
@@ -786,6 +812,49 @@ _GL_NODES, _GL_WEIGHTS = (_GL_NODES + 1.0) / 2.0, _GL_WEIGHTS / 2.0
 _NEGLIGIBLE = 1000.0
 
 
+def _ordered_scalar(v):
+    """An int with the order of the doubles (-0.0 and 0.0 alike)."""
+    b = struct.unpack("<q", struct.pack("<d", v))[0]
+    return -(b & 0x7FFFFFFFFFFFFFFF) if b < 0 else b
+
+
+def _from_ordered_scalar(i):
+    return struct.unpack("<d", struct.pack("<q", i if i >= 0 else (-i) | -0x8000000000000000))[0]
+
+
+def _cut(p, run, floor, cubic=None):
+    """Shorten ``run`` ([a, b, P(a), P(b), rising], P monotone on it) to where P >= floor (empty if none);
+    ``cubic`` (c3, c2, c1, c0) as floats evaluates P in Python floats on finite runs."""
+    a, b, pa, pb, rising = run
+    if cubic is not None and math.isfinite(a) and math.isfinite(b):
+        c3, c2, c1, c0 = cubic
+
+        def p(t, vector=p):
+            if isinstance(t, float):
+                return ((c3 * t + c2) * t + c1) * t + c0
+            return vector(t)
+    if max(pa, pb) < floor:
+        run[1] = run[0]
+        return
+    if min(pa, pb) >= floor:
+        return
+    below = (lambda t: float(p(t)) < floor) if rising else (lambda t: float(p(t)) >= floor)
+    if math.isfinite(a) and math.isfinite(b):
+        # Halving the doubles' bit patterns in Python floats (cheaper than arrays for one cut).
+        lo, hi = _ordered_scalar(a), _ordered_scalar(b)
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            lo, hi = (mid, hi) if below(_from_ordered_scalar(mid)) else (lo, mid)
+        cut = _from_ordered_scalar(hi if rising else lo)
+    else:
+        cut = float(bisect_doubles(lambda t: np.asarray(p(t) < floor if rising else p(t) >= floor),
+                                   np.array(a), np.array(b))[1 if rising else 0])
+    if rising:
+        run[0], run[2] = cut, float(p(cut))
+    else:
+        run[1], run[3] = cut, float(p(cut))
+
+
 def _exp_cubic_integral(x1, x2, m1, m2, ta, tb):
     """The integral of exp(P(t)) over [ta, tb] (ends may be infinite), P the Hermite cubic.
 
@@ -812,22 +881,32 @@ def _exp_cubic_integral(x1, x2, m1, m2, ta, tb):
     if top == math.inf:
         return math.inf                              # P overflows at a far end: so does the integral
     floor = top - _NEGLIGIBLE
-    sums = []
+
+    def steepest_on(a, b):
+        vertex = [-c2 / (3.0 * c3)] if c3 != 0.0 and a < -c2 / (3.0 * c3) < b else []
+        return float(np.max(np.abs(horner(derivative, np.array([a, b, *vertex])))))
+    runs = []
     for a, b, pa, pb in zip(edges[:-1], edges[1:], levels[:-1], levels[1:]):
         if max(pa, pb) < floor:
             continue
-        rising = pb >= pa
+        runs.append([a, b, pa, pb, pb >= pa])
+    scalar = tuple(float(v) for v in cubic)
+    for run in runs:                                 # cut each run where P reaches the floor: finite runs
+        _cut(p, run, floor, scalar)
+    # Where P is more than 40 + log(1 + width * slope) below its top, exp(P - top) times the width
+    # is below 2^-57 of the top's neighbourhood (whose width is at least 1 / slope): leave it out.
+    slope = max((steepest_on(r[0], r[1]) for r in runs), default=0.0)
+    sums = []
+    for run in runs:
+        _cut(p, run, top - 40.0 - math.log1p((run[1] - run[0]) * slope), scalar)
+        a, b, pa, pb, rising = run
+        if not a < b:
+            continue
 
         def before(t, level):
             return p(t) < level if rising else p(t) > level
-        if min(pa, pb) < floor:                      # cut the run where P reaches the floor
-            cut = bisect_doubles(lambda t: before(t, floor), np.array(a), np.array(b))[1]
-            a, pa = (float(cut), floor) if rising else (a, pa)
-            b, pb = (b, pb) if rising else (float(cut), floor)
         # Equal widths where P's steepest slope on the run allows few of them; else equal steps of P.
-        vertex = [-c2 / (3.0 * c3)] if c3 != 0.0 and a < -c2 / (3.0 * c3) < b else []
-        steepest = float(np.max(np.abs(horner(derivative, np.array([a, b, *vertex])))))
-        even = 2.0 * steepest * (b - a)
+        even = 2.0 * steepest_on(a, b) * (b - a)
         if even <= 256.0:
             bounds = np.linspace(a, b, max(1, math.ceil(even)) + 1)
         else:
@@ -939,6 +1018,11 @@ def _knot_tangents(keys, h, rule, ends):
     if not np.all(np.isfinite(delta)):
         raise ValueError("the slopes of successive values over their knot steps overflow the double "
                          "range: scale the values down or the knots up")
+    d = np.diff(keys, axis=0)
+    if np.any((np.abs(delta) < np.finfo(float).smallest_normal) & (np.abs(delta) < np.abs(d))):
+        # a step longer than 1 pushed a slope below the normal doubles: its digits are gone
+        raise ValueError("the slopes of successive values over their knot steps underflow the double "
+                         "range (below 2.2e-308): scale the values up or the knots down")
     m = np.zeros(keys.shape)
     if ends == "one-sided" and keys.shape[0] == 2:
         m[:] = delta[0]                     # two keys: the straight line, as SciPy

@@ -653,3 +653,61 @@ def test_lpchip_derivatives_integrate_and_go_back_down():
         s.derivative(4)
     with pytest.raises(ValueError, match="no antiderivative in closed form"):
         d.antiderivative(2)
+
+
+# --- a third attack: derivative integrals of LPCHIP, short intervals, far periods ---------------------------
+
+def test_lpchip_derivative_integrals_follow_extrapolate():
+    import mpmath
+    x, y = [0.0, 1.0, 3.0, 4.0, 7.0], [1.0, 30.0, 4.0, 5e3, 9.0]
+    periodic = Spline(y, knots=x, log=True, extrapolate="periodic")
+    mpmath.mp.dps = 30
+    for nu in (1, 2):
+        f = periodic.derivative(nu)
+        quad = mpmath.quad(lambda u: mpmath.mpf(float(f(float(u)))), mpmath.linspace(-2, 9, 23))
+        assert f.integrate(-2.0, 9.0) == pytest.approx(float(quad), rel=1e-9), nu
+    held = Spline(y, knots=x, log=True)
+    assert held.derivative(2).integrate(-2.0, 9.0) == pytest.approx(held(7.0, nu=1) - held(0.0, nu=1), rel=1e-15)
+
+
+def test_periodic_bounds_far_apart_keep_the_rest():
+    s = Spline([0.0, 1.0, 0.0, -1.0, 0.0], knots=[0.0, 1.0, 2.0, 3.0, 4.0], extrapolate="periodic")
+    assert s.integrate(0.1, 4e16) == pytest.approx(-s.integrate(0.0, 0.1), rel=1e-12)
+
+
+def test_short_intervals_near_a_knot_keep_their_digits():
+    from scipy.interpolate import PchipInterpolator
+    u, v = [0.0, 3.0, 10.0], [0.0, 1.0, 3.0]
+    s, ref = Spline(v, knots=u), PchipInterpolator(u, v)
+    for a, b in ((3 - 1e-12, 3 - 5e-13), (1e-12, 2e-12), (10 - 3e-9, 10 - 1e-9)):
+        assert s.integrate(a, b) == pytest.approx(ref.integrate(a, b), rel=1e-9), (a, b)
+
+
+def test_slopes_that_underflow_are_refused():
+    with pytest.raises(ValueError, match="underflow"):
+        Spline(np.array([0.0, 1.0, 3.0, 4.0]) * 1e-300, knots=np.array([0.0, 1.0, 2.0, 3.0]) * 1e200)
+    assert Spline([0.0, 5e-324, 1e-323], knots=[0.0, 0.5, 1.0])(0.5) == 5e-324   # subnormal, no digits lost
+
+
+def test_the_continued_inverse_at_the_ends_of_the_doubles_raises_no_warning():
+    big = np.finfo(float).max
+    s = Spline([-big / 4, 0.0, big / 4], knots=[-big / 4, 0.0, big / 4], extrapolate=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for y in (big, -big, np.inf):
+            s.inverse(y)
+        decaying = Spline([9.0, 5.0, 4.0, 3.0, 1.0], knots=[0.0, 1.0, 3.0, 4.0, 7.0], log=True, extrapolate=True)
+        assert decaying(np.inf) == 0.0 and decaying.inverse(0.0) == np.inf      # exp's limit, beyond the doubles
+        assert np.isnan(decaying.inverse(-1.0))
+
+
+def test_piecewise_inverse_of_a_curve_whose_values_overflow_at_the_knots():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        distance = Spline([1e300, 2e300, 3e300], knots=[0.0, 1e10, 2e10]).antiderivative()
+        assert distance(1e10) == np.inf
+        u = distance.inverse(1e305)                                       # about 1e5 - 0.5
+        assert 9e4 < u < 1.1e5 and distance(u) == pytest.approx(1e305, rel=1e-14)
+        with pytest.raises(ValueError, match="monotone"):
+            big = np.finfo(float).max
+            Spline([-big / 4, 0.0, big / 4], knots=[-big / 4, 0.0, big / 4]).antiderivative().inverse(1e300)
