@@ -400,7 +400,7 @@ class PiecewisePolynomial:
                 values = np.asarray(self._evaluate(self.x, "hold"), dtype=float)
             up = bool(np.all(values[1:] >= values[:-1]))          # comparisons: values may be +-inf
             down = bool(np.all(values[1:] <= values[:-1]))
-            self._monotone = bool((up or down) and not np.any(np.isnan(values)) and self._monotone_pieces())
+            self._monotone = bool((up or down) and not np.any(np.isnan(values)) and self._monotone_pieces(up))
             self._ends = values[0], values[-1]
         if not self._monotone:
             raise ValueError("inverse needs a monotone curve: this one changes direction")
@@ -434,15 +434,19 @@ class PiecewisePolynomial:
         out = np.where(np.isnan(y), np.nan, out)
         return out if out.ndim else float(out)
 
-    def _monotone_pieces(self):
-        """No piece's derivative changes sign strictly inside it (in t, where every piece is [0, 1]).
+    def _monotone_pieces(self, up=True):
+        """No piece's derivative changes sign strictly inside it (in t, where every piece is [0, 1]),
+        and none goes against the curve's direction (``up``: the values at the breakpoints rise).
 
         A piece whose derivative has Bernstein coefficients of one sign cannot change sign (the
         polynomial lies in their convex hull): all at once; the others' roots one by one."""
         dc = _derive(self._t)[..., 0]
         with np.errstate(over="ignore", invalid="ignore"):
             bernstein = _bernstein(dc)
-        certain = np.all(bernstein >= 0, axis=0) | np.all(bernstein <= 0, axis=0)
+        rising, falling = np.all(bernstein >= 0, axis=0), np.all(bernstein <= 0, axis=0)
+        if np.any((falling & ~rising) if up else (rising & ~falling)):
+            return False                              # a piece against the others (values may have overflowed)
+        certain = rising | falling
         for k in np.flatnonzero(~certain):
             coefficients = np.trim_zeros(dc[:, k], "f")
             if coefficients.size <= 1:
