@@ -189,7 +189,7 @@ def _load_solver(spec):
     except ModuleNotFoundError as exc:
         raise ValueError(f"cannot import module {module_name!r}: no module named {exc.name!r} "
                          "(run from the folder that holds it, or add that folder to PYTHONPATH)") from None
-    except Exception as exc:      # noqa: BLE001 -- the user's module failed while importing
+    except (Exception, SystemExit) as exc:      # noqa: BLE001 -- the user's module failed while importing
         raise ValueError(f"importing module {module_name!r} failed: {type(exc).__name__}: "
                          + " ".join(str(exc).split())) from None
     for part in function_name.split("."):
@@ -245,11 +245,11 @@ def build_parser(prog=None):
     parser.add_argument("--version", action="version", version=f"pchip {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", title="commands")
 
-    p = sub.add_parser("reproduce", help="every experiment of Section III and every figure (--quick: a minute)",
+    p = sub.add_parser("reproduce", help="every experiment of Section III and every figure (--quick: a few minutes)",
                        description="Run the Section III experiments (root selection, robustness, "
                                    "hypotheses, error split, timing) and draw every figure.")
     p.add_argument("--quick", action="store_true",
-                   help="smaller samples (1e5-1e6 cases, 1e7 timed calls): about a minute; "
+                   help="smaller samples (1e5-1e6 cases, 1e7 timed calls): a few minutes (3 on 2 cores); "
                         "written to build/quick unless --out is given")
     _out_option(p, "write DIR/results and DIR/figures")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
@@ -405,10 +405,25 @@ _WRITES_INTO_OUT = ("reproduce", "render", "figures", "verify")
 
 def _prepare_outputs(args):
     """The one rule for output locations: every command creates the folders its outputs go in
-    (camera creates the folders of its files itself, once its frames are computed)."""
+    (camera creates the folders of its files itself, once its frames are computed).  Returns the
+    folders it created, deepest first, so that a command that fails can leave none behind."""
     if args.command in _WRITES_INTO_OUT and getattr(args, "out", None) is not None:
         from .study import publish
+        new, folder = [], Path(args.out).absolute()
+        while not folder.exists() and folder != folder.parent:
+            new.append(folder)
+            folder = folder.parent
         publish.make_folder(args.out)
+        return new
+    return []
+
+
+def _remove_if_empty(folders):
+    for folder in folders:                    # deepest first
+        try:
+            folder.rmdir()
+        except OSError:
+            return
 
 
 def _one_line(exc):
@@ -419,8 +434,20 @@ def _one_line(exc):
 
 
 def _run(args):
+    created = []
     try:
-        _prepare_outputs(args)
+        status = _run_command(args, created)
+    except BaseException:
+        _remove_if_empty(created)
+        raise
+    if status != 0:
+        _remove_if_empty(created)             # a refusal leaves no new folder
+    return status
+
+
+def _run_command(args, created):
+    try:
+        created.extend(_prepare_outputs(args))
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", UserWarning)
             args.func(args)

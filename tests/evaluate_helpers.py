@@ -66,3 +66,10 @@ def sleeps(x1, x2, m1, m2, y):
 
 
 not_callable = 42
+
+
+def mutating_accurate(x0, x1, x2, x3, y):
+    """A correct solver that then writes over its inputs (the evaluation must not care)."""
+    t = pchip.inverse(x0, x1, x2, x3, y)
+    y[:] = x1
+    return t

@@ -120,3 +120,8 @@ def test_the_command_explains_itself():
         assert word in out.stdout
     out = run("x:y", "--n", "0")
     assert out.returncode == 2 and "--n" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_a_solver_that_writes_into_its_inputs_does_not_change_the_reference():
+    row = evaluate(helpers.mutating_accurate, kind="pchip", n=60)["overall"]
+    assert row["correctly_rounded"] == 1.0 and row["failures"] == 0

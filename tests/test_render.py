@@ -120,3 +120,68 @@ def test_results_of_mixed_runs_are_refused(tmp_path):
     path.write_text(path.read_text().replace('"scale": "full"', '"scale": "quick"', 1))
     with pytest.raises(ValueError, match="mixes the results of runs"):
         artefacts.load_all(tmp_path / "results")
+
+
+def _copy(tmp_path, readme=True):
+    shutil.copytree(ROOT / "results", tmp_path / "results")
+    shutil.copytree(ROOT / "figures", tmp_path / "figures")
+    if readme:
+        shutil.copy(ROOT / "README.md", tmp_path / "README.md")
+    return tmp_path
+
+
+def _tree(root):
+    return {p.relative_to(root): p.read_bytes() for p in root.rglob("*") if p.is_file()}
+
+
+def test_render_refuses_bad_inputs_before_drawing_and_writes_nothing(tmp_path):
+    source = _copy(tmp_path / "bad")
+    (source / "results" / "error_split.npz").write_bytes(b"PK\x03\x04 not an archive")
+    out = tmp_path / "out"
+    done = subprocess.run([sys.executable, "-m", "pchip", "render", "--from", str(source), "--out", str(out)],
+                          capture_output=True, text=True)
+    assert done.returncode == 1 and "error_split.npz is not a valid archive" in done.stderr
+    assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
+    assert not out.exists(), "a refusal leaves no new folder"
+    path = source / "results" / "robustness.json"
+    shutil.copy(ROOT / "results" / "error_split.npz", source / "results" / "error_split.npz")
+    path.write_text(path.read_text().replace('"samples"', '"sampled"', 1))
+    with pytest.raises(ValueError, match="missing or malformed"):
+        render.check_inputs(source)
+    for p in (source / "results").glob("*.json"):
+        p.write_text(p.read_text().replace('"scale": "full"', '"scale": "huge"', 1))
+    with pytest.raises(ValueError, match="unknown scale 'huge'"):
+        artefacts.load_all(source / "results")
+
+
+def test_render_is_all_or_nothing_with_the_readme(tmp_path):
+    source = _copy(tmp_path)
+    (source / "README.md").write_text("# a README without its block\n")
+    png = source / "figures" / "fig1.png"
+    png.write_bytes(png.read_bytes()[:-10])                 # a figure render would replace
+    before = _tree(source)
+    with pytest.raises(ValueError, match="no generated block"):
+        render.render(source)
+    assert _tree(source) == before
+
+
+def test_publishing_restores_a_missing_pdf_beside_a_png_within_tolerance(tmp_path):
+    from PIL import Image
+    import numpy as np
+    from pchip.study import publish
+    stage, out = tmp_path / "stage", tmp_path / "out"
+    for root in (stage, out):
+        (root / "figures").mkdir(parents=True)
+    image = np.zeros((40, 40, 3), dtype=np.uint8)
+    Image.fromarray(image).save(out / "figures" / "fig4.png")
+    image[0, 0] = 1
+    Image.fromarray(image).save(stage / "figures" / "fig4.png")
+    (stage / "figures" / "fig4.pdf").write_bytes(b"%PDF-1.4 fresh")
+    written = publish.publish_tree(stage, out)
+    assert [p.name for p in written] == ["fig4.pdf"] and (out / "figures" / "fig4.pdf").exists()
+
+
+def test_only_at_another_scale_is_refused_before_computing(tmp_path):
+    _copy(tmp_path)
+    with pytest.raises(ValueError, match="full-scale results: --only at the quick scale"):
+        reproduce.run("quick", tmp_path, progress=False, only="fig4_base")

@@ -380,8 +380,9 @@ def evaluate(solver, *, kind="hermite", n=DEFAULT_N, seed=DEFAULT_SEED, sets=stu
     for s in sets:
         cases = all_cases[s]
         args = _inputs(kind, cases)
-        t, vectorized = _run(solver, name, args, s, vectorized, float(time_limit))
-        call_args = args if vectorized else list(zip(*(a.tolist() for a in args)))
+        given = tuple(np.array(a, copy=True) for a in args)     # the solver's own copies: it may write into them
+        t, vectorized = _run(solver, name, given, s, vectorized, float(time_limit))
+        call_args = given if vectorized else list(zip(*(a.tolist() for a in args)))
         seconds = _limited(lambda: median_seconds(lambda: solver(*call_args) if vectorized
                                                   else _scalar_pass(solver, call_args), TIMING_REPEATS),
                            (TIMING_REPEATS + 1) * float(time_limit), f"solver {name}, timed on the {s} set,")

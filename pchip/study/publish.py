@@ -213,10 +213,13 @@ def publish_tree(stage, out):
         if old.read_bytes() == new.read_bytes():
             keep.add(rel)
         elif rel.suffix in (".png", ".gif") and _images_match(old, new, rel.name):
-            keep |= {rel, rel.with_suffix(".pdf")}
+            keep.add(rel)                              # and its PDF, where the existing one is there
+            if (out / rel.with_suffix(".pdf")).is_file():
+                keep.add(rel.with_suffix(".pdf"))
     files = [rel for rel in files if rel not in keep]
     backups = stage / ".replaced"
     done = []                                          # (target, backup or None)
+    target = out
     raise_if_interrupted()
     try:
         for i, rel in enumerate(files):
@@ -233,11 +236,13 @@ def publish_tree(stage, out):
             os.replace(stage / rel, target)
             done.append((target, backup))
             raise_if_interrupted()
-    except BaseException:
-        for target, backup in reversed(done):
+    except BaseException as exc:
+        for placed, backup in reversed(done):
             if backup is not None:
-                os.replace(backup, target)
+                os.replace(backup, placed)
             else:
-                target.unlink(missing_ok=True)
+                placed.unlink(missing_ok=True)
+        if isinstance(exc, OSError) and exc.strerror:  # name the user's file, not the staging one
+            raise OSError(exc.errno, exc.strerror, str(target)) from None
         raise
-    return [target for target, _ in done]
+    return [placed for placed, _ in done]

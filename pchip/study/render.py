@@ -29,7 +29,8 @@ from pathlib import Path
 from . import artefacts, paths, publish, verdicts
 from .publish import publish_tree, write_text
 
-__all__ = ["Step", "STEPS", "CAMERA_EXAMPLES", "render", "render_text", "render_readme", "run_steps"]
+__all__ = ["Step", "STEPS", "CAMERA_EXAMPLES", "render", "render_text", "render_readme", "readme_text",
+           "stage_readme", "check_inputs", "stage_in", "run_steps"]
 
 
 @dataclass(frozen=True)
@@ -140,48 +141,84 @@ def run_steps(steps, source, target, parallel=True):
         return [Path(p) for f in futures for p in f.result()]
 
 
-def render_readme(out=None, required=False, source=None):
-    """Rewrite the generated block of OUT/README.md from SOURCE/results (default OUT; full scale only;
-    without a README nothing, or FileNotFoundError when ``required``).  Returns the paths written."""
+def readme_text(results_dir, readme, required=False):
+    """README.md's text with its generated block rendered from the full-scale results in
+    ``results_dir``; None where there is no README (FileNotFoundError when ``required``)."""
     from . import report
-    out = Path(paths.DEFAULT_OUT if out is None else out)
-    source = out if source is None else Path(source)
-    readme, original = paths.readme(out), paths.readme(source)
-    for path in {readme, original}:
-        if path.is_dir():
-            raise IsADirectoryError(f"{path} is a directory, not a README")
-    if not original.exists():
+    readme = Path(readme)
+    if readme.is_dir():
+        raise IsADirectoryError(f"{readme} is a directory, not a README")
+    if not readme.exists():
         if required:
-            raise FileNotFoundError(f"{original} not found: the results block is rendered into an existing README")
-        return []
-    results = _load_all(paths.results(source))
+            raise FileNotFoundError(f"{readme} not found: the results block is rendered into an existing README")
+        return None
+    results = _load_all(results_dir)
     if results["scale"] != "full":
-        raise ValueError(f"{paths.results(source)} holds {results['scale']}-scale results: "
+        raise ValueError(f"{results_dir} holds {results['scale']}-scale results: "
                          "README's block is rendered from a full run only")
     try:
-        text = original.read_text()
+        text = readme.read_text()
     except UnicodeDecodeError:
-        raise ValueError(f"{original} is not UTF-8 text") from None
-    new = report.replace_block(text, "results", report.readme_summary(results, verdicts.portable(results)),
-                               source=original)
-    if readme.is_file() and readme.read_bytes() == new.encode("utf-8"):
+        raise ValueError(f"{readme} is not UTF-8 text") from None
+    return report.replace_block(text, "results", report.readme_summary(results, verdicts.portable(results)),
+                                source=readme)
+
+
+def stage_readme(results_dir, readme, stage, out):
+    """README.md with its block rendered, into ``stage`` (to be published with the rest) where it
+    differs from OUT's: full scale only, nothing without a README."""
+    if _load_all(results_dir)["scale"] != "full":
+        return
+    new = readme_text(results_dir, readme)
+    if new is not None and not (paths.readme(out).is_file() and paths.readme(out).read_bytes() == new.encode()):
+        write_text(paths.readme(stage), new)
+
+
+def render_readme(out=None, required=False):
+    """Rewrite the generated block of OUT/README.md from OUT/results (full scale only; without a
+    README nothing, or FileNotFoundError when ``required``).  Returns the paths written."""
+    out = Path(paths.DEFAULT_OUT if out is None else out)
+    new = readme_text(paths.results(out), paths.readme(out), required=required)
+    if new is None or paths.readme(out).read_bytes() == new.encode("utf-8"):
         return []
-    return [write_text(readme, new)]
+    return [write_text(paths.readme(out), new)]
+
+
+def check_inputs(source):
+    """Refuse, before anything is drawn, results that cannot be rendered: missing, mixed, malformed
+    JSON (the text is rendered in memory), or an unreadable NPZ archive."""
+    from . import report
+    results = _load_all(paths.results(source))
+    try:
+        report.render(results, verdicts.portable(results), paths.figures(source), paths.results(source))
+        report.render_machine(results, verdicts.machine(results))
+    except (KeyError, TypeError, IndexError, ValueError) as exc:
+        raise ValueError(f"{paths.results(source)} does not hold the results of `python -m pchip reproduce` "
+                         f"(missing or malformed: {exc}); rerun it") from None
+    artefacts.error_split.splits(paths.results(source))
+    return results
+
+
+def stage_in(out, prefix):
+    """A new staging folder inside ``out`` (an error names ``out``, not the folder it could not make)."""
+    try:
+        return Path(tempfile.mkdtemp(prefix=prefix, dir=out))
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, str(out)) from None
 
 
 def render(source=None, out=None, progress=False):
     """Every figure, REPORT.md, machine.md and README's block, from SOURCE/results (default the current
-    directory) into OUT (default SOURCE); returns the paths written.  Nothing is recomputed."""
+    directory) into OUT (default SOURCE), all or nothing; returns the paths written.  Nothing is
+    recomputed, and results that cannot be rendered are refused before anything is drawn."""
     source = Path(paths.DEFAULT_OUT if source is None else source)
     out = source if out is None else Path(out)
-    _load_all(paths.results(source))                 # refuse missing or mixed results before drawing anything
+    check_inputs(source)
     out.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=".render-", dir=out))
+    stage = stage_in(out, ".render-")
     try:
         run_steps(STEPS, source, stage)
-        written = publish_tree(stage, out)
+        stage_readme(paths.results(source), paths.readme(source), stage, out)
+        return publish_tree(stage, out)
     finally:
         shutil.rmtree(stage, ignore_errors=True)
-    if _load_all(paths.results(source))["scale"] == "full":
-        written += render_readme(out, source=source)
-    return written

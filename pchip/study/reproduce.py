@@ -53,6 +53,8 @@ def steps_table():
         lines.append(f"{step.name} ({kind})")
         lines.append("  reads:  " + (", ".join(step.inputs) or "the library and the seed"))
         lines.append("  writes: " + ", ".join(step.outputs))
+    lines += ["README block (render, full scale only)", "  reads:  the portable results, README.md",
+              "  writes: README.md (between its results markers)"]
     return "\n".join(lines)
 
 
@@ -80,20 +82,23 @@ def run(scale="full", out=None, progress=True, only=None):
     if only is not None:
         artefacts.artefact(only)                         # ValueError naming the artefacts
     out = Path(paths.default_out(scale) if out is None else out)
+    if only is not None:
+        _check_the_others(out, only, scale)
+    if scale == "full" and paths.readme(out).exists():  # a README without its block: refused before computing
+        from . import report
+        readme = paths.readme(out)
+        if readme.is_dir():
+            raise IsADirectoryError(f"{readme} is a directory, not a README")
+        report.replace_block(readme.read_text(errors="replace"), "results", "", source=readme)
     out.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=".reproduce-", dir=out))
+    stage = render.stage_in(out, ".reproduce-")
     try:
         results_dir = paths.results(stage)
         results_dir.mkdir()
         paths.figures(stage).mkdir()
         computing = [s for s in COMPUTE_STEPS if only is None or s.name == only]
         if only is not None:                            # the other artefacts as they are
-            others = [name for step in COMPUTE_STEPS if step.name != only for name in step.outputs]
-            missing = [name for name in others if not (out / name).is_file()]
-            if missing:
-                raise FileNotFoundError(f"--only {only} renders with the other artefacts, and {out / missing[0]} "
-                                        "is missing: run `python -m pchip reproduce` first")
-            for name in others:
+            for name in _others(only):
                 shutil.copy2(out / name, stage / name)
         items = computing
         if progress:
@@ -104,12 +109,26 @@ def run(scale="full", out=None, progress=True, only=None):
         produced = {name for step in computing for name in step.outputs}
         rendering = [s for s in render.STEPS if only is None or produced & set(s.inputs)]
         render.run_steps(rendering, stage, stage, parallel=False)
-        written = publish_tree(stage, out)
+        render.stage_readme(paths.results(stage), paths.readme(out), stage, out)
+        return publish_tree(stage, out)
     finally:
         shutil.rmtree(stage, ignore_errors=True)
-    if scale == "full":
-        written += render_readme(out)
-    return written
+
+
+def _others(only):
+    return [name for step in COMPUTE_STEPS if step.name != only for name in step.outputs]
+
+
+def _check_the_others(out, only, scale):
+    """``--only`` renders with the other artefacts: they must be there, and of the run's scale."""
+    missing = [name for name in _others(only) if not (out / name).is_file()]
+    if missing:
+        raise FileNotFoundError(f"--only {only} renders with the other artefacts, and {out / missing[0]} "
+                                "is missing: run `python -m pchip reproduce` first")
+    kept = {artefacts.load(paths.results(out), step.name)["scale"] for step in COMPUTE_STEPS if step.name != only}
+    if kept != {scale}:
+        raise ValueError(f"{paths.results(out)} holds {'/'.join(sorted(kept))}-scale results: --only at the "
+                         f"{scale} scale would mix them (give the matching scale, or another --out)")
 
 
 def render_report(out=None):

@@ -22,6 +22,7 @@ _store          how an artefact is stored and loaded (JSON record, deterministic
 from __future__ import annotations
 
 from . import error_split, fig4_base, hypotheses, machine, robustness, root_selection, solvers_in_use, timing
+from ..scales import SCALES
 from ._store import load, load_arrays
 
 __all__ = ["ARTEFACTS", "artefact", "load", "load_arrays", "load_all", "MACHINE_FILES"]
@@ -52,6 +53,9 @@ def load_all(results_dir):
         scales.add((record["scale"], record["seed"]))
     if len(scales) != 1:
         raise ValueError(f"{results_dir} mixes the results of runs at different scales or seeds: "
-                         f"{sorted(scales)}; rerun `python -m pchip reproduce`")
+                         f"{sorted(scales, key=str)}; rerun `python -m pchip reproduce`")
     out["scale"], out["seed"] = scales.pop()
+    if out["scale"] not in SCALES:
+        raise ValueError(f"{results_dir} holds results of an unknown scale {out['scale']!r} "
+                         f"(a run is {' or '.join(SCALES)}): rerun `python -m pchip reproduce`")
     return out

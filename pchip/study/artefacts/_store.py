@@ -60,5 +60,9 @@ def load_arrays(results_dir, name):
     path = arrays_path(results_dir, name)
     if not path.exists():
         raise FileNotFoundError(f"{path} not found: run `python -m pchip reproduce --only {name}` first")
-    with np.load(path) as stored:
-        return {key: stored[key] for key in stored.files}
+    try:
+        with np.load(path, allow_pickle=False) as stored:
+            return {key: stored[key] for key in stored.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError):
+        raise ValueError(f"{path} is not a valid archive of the artefact's arrays: rerun "
+                         f"`python -m pchip reproduce --only {name}`") from None
