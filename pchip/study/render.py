@@ -19,6 +19,7 @@ committed (text byte for byte, figures within the tolerance):
 """
 from __future__ import annotations
 
+import multiprocessing
 import os
 import shutil
 import tempfile
@@ -136,7 +137,8 @@ def run_steps(steps, source, target, parallel=True):
     workers = min(len(indices), os.cpu_count() or 1)
     if not parallel or workers < 2:
         return [Path(p) for i in indices for p in _run_step(i, source, target)]
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    # spawned, not forked: the parent may run JAX's threads, which a fork would copy mid-flight
+    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
         futures = [pool.submit(_run_step, i, str(source), str(target)) for i in indices]
         return [Path(p) for f in futures for p in f.result()]
 
