@@ -28,7 +28,7 @@ from .hermite import power_coefficients
 from .validation import check_order, real_array
 
 __all__ = ["PiecewisePolynomial", "from_cubics", "from_hermite", "scipy_shape", "check_extrapolate", "horner",
-           "periodic_integral", "bisect_doubles", "continued_roots", "shift_polynomial", "MAX_ANTIDERIVATIVE_ORDER"]
+           "periodic_integral", "bisect_doubles", "continued_roots", "shift_polynomial", "negative_order", "MAX_ANTIDERIVATIVE_ORDER"]
 
 #: The largest ``nu`` an antiderivative takes: its degree grows by nu, and beyond
 #: this its coefficients (divided by (degree + 1)!) are below every double anyway.
@@ -101,7 +101,7 @@ def shift_polynomial(c, by):
     return np.stack(out[::-1], axis=0)
 
 
-def _negative(nu):
+def negative_order(nu):
     """A negative integer order (SciPy's derivative(-k) is antiderivative(k), and back)."""
     return isinstance(nu, (int, np.integer)) and not isinstance(nu, (bool, np.bool_)) and nu < 0
 
@@ -314,7 +314,7 @@ class PiecewisePolynomial:
     def derivative(self, nu=1):
         """The ``nu``-th derivative, a piecewise polynomial of degree ``nu`` lower (at least 0);
         a negative ``nu`` is the antiderivative of order -nu, as SciPy's."""
-        if _negative(nu):
+        if negative_order(nu):
             return self.antiderivative(-nu)
         nu = check_order(nu)
         c, outer = self._t, dict(self._outer)
@@ -330,7 +330,7 @@ class PiecewisePolynomial:
         As SciPy's, a periodic curve's antiderivative does not extrapolate (it is not periodic), and a
         negative ``nu`` is the derivative of order -nu.
         """
-        if _negative(nu):
+        if negative_order(nu):
             return self.derivative(-nu)
         nu = check_order(nu)
         if nu > MAX_ANTIDERIVATIVE_ORDER:

@@ -60,7 +60,8 @@ from numpy.typing import ArrayLike
 from .backend import NUMPY
 from .hermite import PAPER_EPS, TANGENT_RULES, hermite, power_coefficients, power_coefficients_rounded
 from ._core import compiled, tangents
-from .polynomial_curve import (bisect_doubles, check_extrapolate, continued_roots, from_cubics, horner, shift_polynomial, periodic_integral,
+from .polynomial_curve import (bisect_doubles, check_extrapolate, continued_roots, from_cubics, horner,
+                               negative_order, shift_polynomial, periodic_integral,
                                scalar_bound, scipy_shape)
 from .piecewise import InverseTables, curve_inverse, curve_parameter, locate
 from .solver import DEFAULT_METHOD, check_method, inverse_hermite_on
@@ -369,7 +370,7 @@ class Spline:
         """The ``nu``-th derivative in u as a :class:`~pchip.polynomial_curve.PiecewisePolynomial`
         (extrapolated as this curve is); for LPCHIP, a curve that evaluates this one's derivatives
         (up to ``nu = 3``).  A negative ``nu`` is the antiderivative of order -nu, as SciPy's."""
-        if _negative_order(nu):
+        if negative_order(nu):
             return self.antiderivative(-nu)
         nu = check_order(nu)
         if self.log:
@@ -380,7 +381,7 @@ class Spline:
         """The ``nu``-th antiderivative (0 at the first knot), a piecewise polynomial; that of a
         positive curve is monotone and has an inverse.  A negative ``nu`` is the derivative of
         order -nu, as SciPy's."""
-        if _negative_order(nu):
+        if negative_order(nu):
             return self.derivative(-nu)
         nu = check_order(nu)
         if self.log:
@@ -720,12 +721,12 @@ class _LogDerivative:
         return self._curve(u, nu=self._nu + check_order(nu), extrapolate=extrapolate)
 
     def derivative(self, nu=1):
-        if _negative_order(nu):
+        if negative_order(nu):
             return self.antiderivative(-nu)
         return _LogDerivative(self._curve, self._nu + check_order(nu))
 
     def antiderivative(self, nu=1):
-        if _negative_order(nu):
+        if negative_order(nu):
             return self.derivative(-nu)
         nu = check_order(nu)
         if nu > self._nu:
@@ -755,11 +756,6 @@ class _LogDerivative:
             return sign * inside(min(max(p, lo), hi), min(max(q, lo), hi))
         with np.errstate(invalid="ignore"):
             return self._curve(b, nu=self._nu - 1, extrapolate=mode) - self._curve(a, nu=self._nu - 1, extrapolate=mode)
-
-
-def _negative_order(nu):
-    """A negative integer order (SciPy's derivative(-k) is antiderivative(k), and back)."""
-    return isinstance(nu, (int, np.integer)) and not isinstance(nu, (bool, np.bool_)) and nu < 0
 
 
 def _keys_first(values, axis):
