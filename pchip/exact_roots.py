@@ -22,16 +22,19 @@ from __future__ import annotations
 
 import math
 import struct
+from typing import Callable, NamedTuple
 
 import numpy as np
 
 from ._core.tangents import exact as exact_tangent
 
-__all__ = ["pchip_root", "hermite_root", "bezier_root", "pchip_roots", "hermite_roots", "bezier_roots"]
+__all__ = ["DOUBLE", "SINGLE", "pchip_root", "hermite_root", "bezier_root", "pchip_roots", "hermite_roots",
+           "bezier_roots", "pchip_roots32", "hermite_roots32", "bezier_roots32"]
 
 _UNIT = 1074            # values in units of 2^-1074
 _L = 1076               # t in units of 2^-1076 (midpoints of subnormals included)
 _ONE_BITS = 0x3FF0000000000000
+_ONE_BITS_32 = 0x3F800000
 
 
 # Everything is decoded from the bit patterns with integer operations only: the
@@ -66,6 +69,30 @@ def _t_units(b):
     return _magnitude(b) << (_L - _UNIT)
 
 
+def _bits32(t):
+    return struct.unpack("<i", struct.pack("<f", t))[0]
+
+
+def _t_units32(b):
+    """The float32 with bit pattern b (in [0, 1]) as an integer in units of 2^-1076."""
+    exponent, mantissa = b >> 23, b & ((1 << 23) - 1)
+    m = mantissa if exponent == 0 else (mantissa | (1 << 23)) << (exponent - 1)
+    return m << (_L - 149)
+
+
+class _Grid(NamedTuple):
+    """The floating-point numbers of [0, 1] a root is rounded to: their bit patterns
+    (ordered like the numbers), the pattern of 1, each one's value in units of 2^-1076."""
+    one: int
+    bits: Callable
+    value: Callable
+    units: Callable
+
+
+DOUBLE = _Grid(_ONE_BITS, _bits, _double, _t_units)
+SINGLE = _Grid(_ONE_BITS_32, _bits32, lambda b: float(struct.unpack("<f", struct.pack("<i", b))[0]), _t_units32)
+
+
 def _kind(v):
     """'nan', 'inf' or 'finite', from the bits."""
     b = _bits(v) & 0x7FFFFFFFFFFFFFFF
@@ -85,25 +112,24 @@ class _Cubic:
         v = ((c3 * n + c2) * n + c1) * n + c0
         return (v > 0) - (v < 0)
 
-    def sign_at_bits(self, b):
-        return self.sign(_t_units(b))
-
-    def root(self, start=None):
-        """The double nearest the root in (0, 1) (sign < 0 at 0, > 0 at 1)."""
-        lo, hi = 0, _ONE_BITS
-        b = None if start is None else _bits(start)
-        if b is not None and 0 < b < _ONE_BITS:
-            s = self.sign_at_bits(b)
+    def root(self, start=None, grid=DOUBLE):
+        """The number of ``grid`` (doubles, or float32 with :data:`SINGLE`) nearest the
+        root in (0, 1) (sign < 0 at 0, > 0 at 1)."""
+        at = grid.units
+        lo, hi = 0, grid.one
+        b = None if start is None else grid.bits(start)
+        if b is not None and 0 < b < grid.one:
+            s = self.sign(at(b))
             if s == 0:
-                return start
+                return grid.value(b)
             step = 1
             if s < 0:
                 lo = b
                 while True:
                     probe = min(b + step, hi)
-                    s = self.sign_at_bits(probe) if probe < hi else 1
+                    s = self.sign(at(probe)) if probe < hi else 1
                     if s == 0:
-                        return _double(probe)
+                        return grid.value(probe)
                     if s > 0:
                         hi = probe
                         break
@@ -112,26 +138,26 @@ class _Cubic:
                 hi = b
                 while True:
                     probe = max(b - step, lo)
-                    s = self.sign_at_bits(probe) if probe > lo else -1
+                    s = self.sign(at(probe)) if probe > lo else -1
                     if s == 0:
-                        return _double(probe)
+                        return grid.value(probe)
                     if s < 0:
                         lo = probe
                         break
                     hi, step = probe, step * 2
         while hi - lo > 1:
             mid = (lo + hi) // 2
-            s = self.sign_at_bits(mid)
+            s = self.sign(at(mid))
             if s == 0:
-                return _double(mid)
+                return grid.value(mid)
             if s < 0:
                 lo = mid
             else:
                 hi = mid
-        s = self.sign((_t_units(lo) + _t_units(hi)) // 2)
+        s = self.sign((at(lo) + at(hi)) // 2)
         if s == 0:          # a tie: round half to even
-            return _double(lo if lo % 2 == 0 else hi)
-        return _double(hi if s < 0 else lo)
+            return grid.value(lo if lo % 2 == 0 else hi)
+        return grid.value(hi if s < 0 else lo)
 
 
 def _ordered(v):
@@ -164,7 +190,7 @@ def _infinite_sign(v):
     return -1 if _bits(v) < 0 else 1
 
 
-def pchip_root(x0, x1, x2, x3, y, start=None):
+def pchip_root(x0, x1, x2, x3, y, start=None, grid=DOUBLE):
     """The correctly rounded inverse PCHIP of the doubles (the solver's conventions)."""
     x0, x1, x2, x3, y = (float(v) for v in (x0, x1, x2, x3, y))
     fixed = _conventions(x1, x2, y, (x0, x3))
@@ -185,10 +211,10 @@ def pchip_root(x0, x1, x2, x3, y, start=None):
     cubic = _Cubic((X1 - Y) * Q, N1 * Q2,
                    3 * D1 * Q - 2 * N1 * Q2 - N2 * Q1,
                    N1 * Q2 + N2 * Q1 - 2 * D1 * Q)
-    return cubic.root(start)
+    return cubic.root(start, grid)
 
 
-def hermite_root(x1, x2, m1, m2, y, start=None):
+def hermite_root(x1, x2, m1, m2, y, start=None, grid=DOUBLE):
     """The correctly rounded inverse of the Hermite segment with the given double tangents.
 
     The tangents must have the sign of x2 - x1 (or be 0) and make the segment
@@ -204,10 +230,10 @@ def hermite_root(x1, x2, m1, m2, y, start=None):
     X1, X2, Y, M1, M2 = (s * _units(v) for v in (x1, x2, y, m1, m2))
     D1 = X2 - X1
     cubic = _Cubic(X1 - Y, M1, 3 * D1 - 2 * M1 - M2, M1 + M2 - 2 * D1)
-    return cubic.root(start)
+    return cubic.root(start, grid)
 
 
-def bezier_root(p1x, p2x, x, start=None):
+def bezier_root(p1x, p2x, x, start=None, grid=DOUBLE):
     """The correctly rounded root of the CSS timing function x(t) = x.
 
     x(t) = 3 (1 - t)^2 t p1x + 3 (1 - t) t^2 p2x + t^3 with the given doubles
@@ -224,16 +250,23 @@ def bezier_root(p1x, p2x, x, start=None):
     if X >= one:
         return 1.0
     P1, P2 = _units(p1x), _units(p2x)
-    return _Cubic(-X, 3 * P1, 3 * P2 - 6 * P1, 3 * P1 - 3 * P2 + one).root(start)
+    return _Cubic(-X, 3 * P1, 3 * P2 - 6 * P1, 3 * P1 - 3 * P2 + one).root(start, grid)
 
 
-def _vectorised(root):
+def _vectorised(root, grid=DOUBLE):
+    dtype = np.float64 if grid is DOUBLE else np.float32
+
     def roots(*arrays):
-        return np.array([root(*row) for row in zip(*(a.tolist() for a in arrays))], dtype=np.float64)
-    roots.__doc__ = f"{root.__name__} over 1-d arrays (the last one: the solver's candidates)."
+        return np.array([root(*row, grid=grid) for row in zip(*(a.tolist() for a in arrays))], dtype=dtype)
+    roots.__doc__ = (f"{root.__name__} over 1-d arrays (the last one: the solver's candidates), "
+                     f"rounded to {dtype.__name__}.")
     return roots
 
 
 pchip_roots = _vectorised(pchip_root)
 hermite_roots = _vectorised(hermite_root)
 bezier_roots = _vectorised(bezier_root)
+#: The same, correctly rounded to float32 (the inputs are the exact values given, float32 or not).
+pchip_roots32 = _vectorised(pchip_root, SINGLE)
+hermite_roots32 = _vectorised(hermite_root, SINGLE)
+bezier_roots32 = _vectorised(bezier_root, SINGLE)

@@ -44,8 +44,9 @@ from numpy.typing import ArrayLike
 
 from . import exact_roots
 from ._core import compiled
+from ._core.binary32 import run_float32
 from ._core.inversions import hermite_encoded, pchip_encoded
-from .validation import real_float, real_arrays
+from .validation import promotes_to_float32, real_float, real_arrays
 
 __all__ = ["inverse", "inverse_hermite", "inverse_on", "inverse_hermite_on", "check_method", "check_monotone_tangents",
            "METHODS", "DEFAULT_METHOD"]
@@ -132,6 +133,9 @@ def inverse_hermite(x1: ArrayLike, x2: ArrayLike, m1: ArrayLike, m2: ArrayLike, 
         scalars = args
     else:
         check_method(method)
+        if promotes_to_float32(args):
+            return run_float32(compiled.HERMITE, ("x1", "x2", "m1", "m2", "y"), args, method == "accurate",
+                               lambda *a: check_monotone_tangents(*np.broadcast_arrays(*a)[:4]))
         scalars = [real_float(v) for v in args]
     if None not in scalars:
         x1, x2, m1, m2, _ = scalars
@@ -240,6 +244,8 @@ def inverse(x0: ArrayLike, x1: ArrayLike, x2: ArrayLike, x3: ArrayLike, y: Array
         return compiled.PCHIP.scalar((x0, x1, x2, x3, y), method == "accurate")
     check_method(method)
     args = (x0, x1, x2, x3, y)
+    if promotes_to_float32(args):
+        return run_float32(compiled.PCHIP, ("x0", "x1", "x2", "x3", "y"), args, method == "accurate")
     scalars = [real_float(v) for v in args]
     if None not in scalars:
         return compiled.PCHIP.scalar(scalars, method == "accurate")

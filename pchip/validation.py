@@ -25,6 +25,13 @@ The rules, in short:
   from the data under the mask would be wrong silently).
 * All scalar (0-d) arguments give a Python ``float``; any array argument
   gives a float64 array of the broadcast shape (zero-size included).
+* **float32 in, float32 out.**  Where NumPy's promotion of the arguments
+  gives float32 (float32 arrays or scalars, alone or with Python numbers,
+  which NumPy 2 treats as weak: :func:`promotes_to_float32`), the result is
+  float32 (a NumPy float32 scalar when every argument is a scalar), the
+  exact root of the float32 values correctly rounded to float32.  A Python
+  float beside them is rounded to float32 first, as NumPy rounds it; one
+  beyond float32's range is refused, naming the argument.
 """
 from __future__ import annotations
 
@@ -34,7 +41,8 @@ import numbers
 
 import numpy as np
 
-__all__ = ["NotRealError", "CONTRACT", "real_float", "real_array", "real_arrays", "broadcast", "check_order", "check_finite", "check_unit"]
+__all__ = ["NotRealError", "CONTRACT", "real_float", "real_array", "real_arrays", "promotes_to_float32",
+           "float32_arrays", "broadcast", "check_order", "check_finite", "check_unit"]
 
 
 class NotRealError(TypeError, ValueError):
@@ -61,6 +69,9 @@ CONTRACT = {
     "datetime64, timedelta64": "NotRealError naming the argument",
     "ragged list": "NotRealError naming the argument",
     "arguments that do not broadcast": "ValueError naming the arguments",
+    "float32 arrays or scalars, alone or with Python numbers (NumPy's promotion gives float32)":
+        "float32: an array, or a NumPy float32 scalar when every argument is a scalar",
+    "a Python float beyond float32's range beside float32 arguments": "ValueError naming the argument",
 }
 
 _REAL_KINDS = "biuf"
@@ -197,6 +208,49 @@ def real_array(name, value):
         raise _not_real(name, value, f"{array.dtype} (a date or time span: convert it to a number of "
                                      f"seconds first, e.g. {name} / np.timedelta64(1, 's'))")
     raise _not_real(name, value, f"dtype {array.dtype} ({type(value).__name__})")
+
+
+def promotes_to_float32(values):
+    """Whether NumPy's promotion of ``values`` gives float32 (Python bool, int and float weak, as in NumPy 2).
+
+    Fractions, Decimals and other real numbers count as float64, as before.
+    """
+    operands = []
+    for v in values:
+        if isinstance(v, np.ma.MaskedArray):
+            v = v.data
+        if isinstance(v, (np.ndarray, np.generic)):
+            operands.append(v.dtype)
+        elif type(v) in (bool, int, float):
+            operands.append(v)
+        elif isinstance(v, np.dtype):
+            operands.append(v)
+        elif isinstance(v, (list, tuple)):
+            try:
+                operands.append(np.asarray(v).dtype)
+            except Exception:
+                return False
+        else:
+            return False
+    try:
+        return np.result_type(*operands) == np.float32
+    except (TypeError, ValueError):
+        return False
+
+
+def float32_arrays(names, values):
+    """Like :func:`real_arrays`, each value rounded to float32 (and held exactly as float64)."""
+    arrays = real_arrays(names, values)
+    out = []
+    with np.errstate(all="ignore"):
+        for name, a in zip(names, arrays):
+            single = a.astype(np.float32)
+            lost = np.isinf(single) & np.isfinite(a)
+            if np.any(lost):
+                raise ValueError(f"{name} = {float(a[lost].flat[0])!r} is beyond float32's range, and the other "
+                                 f"arguments are float32: pass float64 arrays to compute in float64")
+            out.append(single.astype(np.float64))
+    return out
 
 
 def broadcast(names, arrays, xp=np):

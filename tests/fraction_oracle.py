@@ -671,3 +671,47 @@ def is_correctly_rounded_bezier(p1x, p2x, x, t):
     if float(x) in (0.0, 1.0):
         return _matches(t, float(x))
     return _correctly_rounded(_bezier_segment(p1x, p2x, x), t)
+
+
+# --- float32 ------------------------------------------------------------------
+
+def _f32_bits(t):
+    return struct.unpack("<I", struct.pack("<f", t))[0]
+
+
+def _f32(b):
+    return struct.unpack("<f", struct.pack("<I", b))[0]
+
+
+def _nearest32(seg):
+    """The float32 nearest t* in (0, 1) (ties to even), by bisection on float32 bit patterns."""
+    lo, hi = 0, 0x3F800000
+    while hi - lo > 1:
+        mid = (lo + hi) >> 1
+        s = seg.sign_at(Fraction(_f32(mid)))
+        if s == 0:
+            return _f32(mid)
+        lo, hi = (mid, hi) if s < 0 else (lo, mid)
+    s = seg.sign_at((Fraction(_f32(lo)) + Fraction(_f32(hi))) / 2)
+    if s == 0:
+        return _f32(lo if lo % 2 == 0 else hi)
+    return _f32(hi if s < 0 else lo)
+
+
+def expected32(x0, x1, x2, x3, y):
+    """The float32 nearest t* of the PCHIP of the given numbers (ties to even), or the convention."""
+    c = convention(x1, x2, y, x0, x3)
+    return c if c is not None else _nearest32(_pchip_segment(x0, x1, x2, x3, y))
+
+
+def expected32_hermite(x1, x2, m1, m2, y):
+    """As :func:`expected32` for the Hermite segment with the given tangents."""
+    c = convention(x1, x2, y, m1, m2)
+    return c if c is not None else _nearest32(_hermite_segment(x1, x2, m1, m2, y))
+
+
+def ulps32(a, b):
+    """The distance of two float32 numbers in [0, 1] in float32 ulps (bit patterns; NaN == NaN is 0)."""
+    if _is_nan(a) or _is_nan(b):
+        return 0 if _is_nan(a) and _is_nan(b) else math.inf
+    return abs(_f32_bits(abs(float(a))) - _f32_bits(abs(float(b))))

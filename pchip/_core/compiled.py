@@ -71,6 +71,11 @@ class Problem(NamedTuple):
         """The exact fallback, :mod:`pchip.exact_roots`'s vectorised root (looked up on each use)."""
         return getattr(exact_roots, self.fix_name)
 
+    @property
+    def fix32(self):
+        """The exact fallback on the float32 grid (``pchip_roots32``, ...)."""
+        return getattr(exact_roots, self.fix_name + "32")
+
     def scalar(self, args, accurate):
         """One inversion on Python floats, settled: the compiled scalar kernel (or,
         without numba, the interpreted scalar backend), then the exact fallback
