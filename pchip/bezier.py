@@ -37,9 +37,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._core import compiled
+from ._core.binary32 import run_float32
 from ._core.css import bezier_slope, bezier_x
 from .validation import check_finite, check_unit
-from .validation import real_arrays
+from .validation import float32_arrays, promotes_to_float32, real_arrays
 
 __all__ = ["CubicBezier", "bezier_x", "bezier_slope"]
 
@@ -76,7 +77,8 @@ class CubicBezier:
 
     def __init__(self, p1x: ArrayLike, p1y: ArrayLike, p2x: ArrayLike, p2y: ArrayLike):
         names = ("p1x", "p1y", "p2x", "p2y")
-        arrays = real_arrays(names, (p1x, p1y, p2x, p2y))
+        self._float32 = promotes_to_float32((p1x, p1y, p2x, p2y))
+        arrays = (float32_arrays if self._float32 else real_arrays)(names, (p1x, p1y, p2x, p2y))
         for name, a in zip(names, arrays):
             check_finite(name, a)
         check_unit("p1x", arrays[0])
@@ -136,6 +138,9 @@ class CubicBezier:
             return pj.bezier_parameter(self.p1x, self.p2x, x)
         if backend != "numpy":
             raise ValueError(f"backend must be 'numpy' or 'jax', got {backend!r}")
+        if self._float32 and promotes_to_float32([np.float32(0), x]):
+            return run_float32(compiled.BEZIER, ("p1x", "p2x", "x"), (self.p1x, self.p2x, x), True,
+                               lambda p1x, p2x, xa: check_unit("x", xa))
         if self._scalar_points is not None and type(x) is float and (0.0 <= x <= 1.0 or x != x):
             return compiled.BEZIER.scalar(self._scalar_points + (x,), True)
         p1x, p2x, xa = self._inputs(x)
@@ -156,5 +161,8 @@ class CubicBezier:
             y(t), evaluated in double from the correctly rounded t.
         """
         t = np.asarray(self.parameter(x))
-        y = bezier_x(self.p1y, self.p2y, t)
+        y = bezier_x(self.p1y, self.p2y, t.astype(np.float64))
+        if t.dtype == np.float32:
+            y = y.astype(np.float32)
+            return y if y.ndim else y[()]
         return float(y) if y.ndim == 0 else y

@@ -60,12 +60,13 @@ from numpy.typing import ArrayLike
 from .backend import NUMPY
 from .hermite import PAPER_EPS, TANGENT_RULES, hermite, power_coefficients, power_coefficients_rounded
 from ._core import compiled, tangents
+from ._core.binary32 import to_binary32
 from .polynomial_curve import (bisect_doubles, check_extrapolate, continued_roots, from_cubics, horner,
                                negative_order, shift_polynomial, periodic_integral,
                                scalar_bound, scipy_shape)
-from .piecewise import InverseTables, curve_inverse, curve_parameter, locate
+from .piecewise import InverseTables, curve_inverse, curve_parameter, locate, segment_of
 from .solver import DEFAULT_METHOD, check_method, inverse_hermite_on
-from .validation import check_order, real_array
+from .validation import check_order, float32_arrays, promotes_to_float32, real_array
 
 __all__ = ["Spline"]
 
@@ -122,6 +123,10 @@ class Spline:
     def __init__(self, values: ArrayLike, knots: ArrayLike | None = None, tangents: str = "monotone",
                  log: bool = False, ends: str | None = None, paper_thresholds: bool = False,
                  extrapolate: bool | str = "hold", axis: int = 0) -> None:
+        single = promotes_to_float32([values] if knots is None else [values, knots])
+        if single:                           # float32 in, float32 out (evaluation and inverse)
+            values, knots = (None if v is None else float32_arrays(("values", "knots")[i:i + 1], (v,))[0]
+                             for i, v in enumerate((values, knots)))
         values = np.array(real_array("values", values), dtype=float)   # a copy
         if values.ndim == 0:
             raise ValueError("values must have at least one axis (the keys), got a scalar")
@@ -176,10 +181,12 @@ class Spline:
                              "knots): scale the values down")
         self._finish(values, knots_arr, knots is None, tangents, ends, bool(log), keys, m_left, m_right,
                      check_extrapolate(extrapolate))
+        self._float32 = single
 
     def _finish(self, values, knots, uniform, tangents, ends, log, keys, m_left, m_right, extrapolate="hold"):
         """Store the curve and compute, once, what evaluation and the inverse need."""
         self.extrapolate = extrapolate
+        self._float32 = False
         if not hasattr(self, "_trailing"):
             self._trailing, self.axis = (None if values.ndim == 1 else values.shape[1:]), 0
         self.values, self.knots, self.uniform = values, knots, uniform
@@ -318,7 +325,8 @@ class Spline:
         LPCHIP the derivatives are those of exp(PCHIP(log v)), by the chain
         rule, up to ``nu = 3``; for PCHIP every ``nu`` above 3 gives 0.
         """
-        u = real_array("u", u)
+        single = self._float32 and nu == 0 and promotes_to_float32([np.float32(0), u])
+        u = float32_arrays(("u",), (u,))[0] if single else real_array("u", u)
         nu = check_order(nu)
         mode = self._mode(extrapolate)
         lo, hi = self.knots[0], self.knots[-1]
@@ -358,6 +366,9 @@ class Spline:
                     out = p[nu - 1]
                 out = np.where(held, 0.0, out)
         out = self._shaped(np.where(nan, np.nan, out), u.ndim)
+        if single:
+            out = out.astype(np.float32)
+            return out if out.ndim else out[()]
         return out if out.ndim else float(out)
 
     def _shaped(self, out, x_ndim):
@@ -577,6 +588,11 @@ class Spline:
             raise ValueError(f"backend must be 'numpy' or 'jax', got {backend!r}")
         self._check_invertible()
         mode = self._mode(extrapolate)
+        if backend == "numpy" and self._float32_query(y):
+            # float32: the float64 u of the float32 y, rounded once (t itself is in locate)
+            u = np.asarray(self.inverse(float32_arrays(("y",), (y,))[0], method=method, extrapolate=extrapolate),
+                           dtype=np.float64).astype(np.float32)
+            return u if u.ndim else u[()]
         u = self._inverse_held(y, method, backend)
         if mode == "hold":
             return u
@@ -594,6 +610,10 @@ class Spline:
         u = np.array(u, dtype=float)
         u[beyond] = self._continued_roots(y[beyond]) if mode is True else np.nan
         return u if u.ndim else float(u)
+
+    def _float32_query(self, y):
+        """A curve of float32 keys asked at values that promote to float32 with them (NumPy's rule)."""
+        return self._float32 and promotes_to_float32([np.float32(0), y])
 
     def _beyond(self, y, xp):
         """y outside the curve's range [min(keys), max(keys)] (for LPCHIP, of the values)."""
@@ -677,6 +697,19 @@ class Spline:
             u[todo] = curve_parameter(NUMPY, tables, kt, t[todo], self.uniform)
         return k, t, u
 
+    def _locate_float32(self, y, method):
+        """(k, t) with t the float32 nearest the segment's exact root (float32 keys and y):
+        the float64 t rounded, its ties decided exactly (:mod:`pchip._core.binary32`)."""
+        k, t = self.locate(y, method=method)
+        k, t = np.asarray(k), np.asarray(t, dtype=np.float64)
+        tables = self._tables
+        with np.errstate(all="ignore"):
+            _, w, _ = segment_of(NUMPY, tables, y, self.log, self._decreasing)
+        t32 = to_binary32(t, compiled.HERMITE.fix32,
+                          (tables.keys[k], tables.keys[k + 1], tables.m_left[k], tables.m_right[k], w),
+                          method == "accurate")
+        return (int(k), t32[()]) if t32.ndim == 0 else (k, t32)
+
     def locate(self, y, *, method=DEFAULT_METHOD):
         """(k, t): the segment index and the segment's parameter of :meth:`inverse`.
 
@@ -684,6 +717,8 @@ class Spline:
         """
         check_method(method)
         self._check_invertible()
+        if self._float32_query(y):
+            return self._locate_float32(float32_arrays(("y",), (y,))[0], method)
         y = real_array("y", y)
         if not compiled.AVAILABLE:
             with np.errstate(all="ignore"):

@@ -38,6 +38,7 @@ from __future__ import annotations
 import decimal
 import math
 import numbers
+import warnings
 
 import numpy as np
 
@@ -53,10 +54,10 @@ class NotRealError(TypeError, ValueError):
 CONTRACT = {
     "Python float, int, bool": "a float (bool as 0 or 1)",
     "Fraction, Decimal": "a float, the value rounded to the nearest double",
-    "NumPy float16, float32, float64 scalar or 0-d array": "a float",
+    "NumPy float16, float64 scalar or 0-d array": "a float",
     "NumPy integer or bool scalar": "a float",
     "list, tuple (nested)": "a float64 array, elements as their scalars",
-    "NumPy array of bool, integers, float16/32/64": "a float64 array of the broadcast shape",
+    "NumPy array of bool, integers, float16/64": "a float64 array of the broadcast shape",
     "object array of real numbers (Fraction, Decimal, int)": "a float64 array",
     "zero-size array": "a zero-size float64 array",
     "longdouble that float64 holds exactly": "a float or float64 array",
@@ -71,6 +72,7 @@ CONTRACT = {
     "arguments that do not broadcast": "ValueError naming the arguments",
     "float32 arrays or scalars, alone or with Python numbers (NumPy's promotion gives float32)":
         "float32: an array, or a NumPy float32 scalar when every argument is a scalar",
+    "float32 beside a float64 argument (array, NumPy scalar, or a curve's float64 keys)": "float64, as NumPy promotes",
     "a Python float beyond float32's range beside float32 arguments": "ValueError naming the argument",
 }
 
@@ -227,7 +229,9 @@ def promotes_to_float32(values):
             operands.append(v)
         elif isinstance(v, (list, tuple)):
             try:
-                operands.append(np.asarray(v).dtype)
+                with warnings.catch_warnings():            # masked elements: real_array refuses them
+                    warnings.simplefilter("ignore")
+                    operands.append(np.asarray(v).dtype)
             except Exception:
                 return False
         else:

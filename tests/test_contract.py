@@ -35,16 +35,18 @@ def _when(test, make):
     return lambda b: make(b) if test(b) else NA
 
 
+FLOAT32_ROW = "float32 arrays or scalars, alone or with Python numbers (NumPy's promotion gives float32)"
+
 KINDS = {
     "float": ("Python float, int, bool", float, "scalar"),
     "int": ("Python float, int, bool", _when(_integral, int), "scalar"),
     "bool": ("Python float, int, bool", _when(lambda b: b in (0.0, 1.0), bool), "scalar"),
     "Fraction": ("Fraction, Decimal", Fraction, "scalar"),
     "Decimal": ("Fraction, Decimal", lambda b: Decimal(repr(b)), "scalar"),
-    "float16": ("NumPy float16, float32, float64 scalar or 0-d array", np.float16, "scalar"),
-    "float32": ("NumPy float16, float32, float64 scalar or 0-d array", np.float32, "scalar"),
-    "float64": ("NumPy float16, float32, float64 scalar or 0-d array", np.float64, "scalar"),
-    "0-d array": ("NumPy float16, float32, float64 scalar or 0-d array", np.array, "scalar"),
+    "float16": ("NumPy float16, float64 scalar or 0-d array", np.float16, "scalar"),
+    "float32": (FLOAT32_ROW, np.float32, "scalar32"),
+    "float64": ("NumPy float16, float64 scalar or 0-d array", np.float64, "scalar"),
+    "0-d array": ("NumPy float16, float64 scalar or 0-d array", np.array, "scalar"),
     "int64": ("NumPy integer or bool scalar", _when(_integral, np.int64), "scalar"),
     "uint8": ("NumPy integer or bool scalar", _when(lambda b: _integral(b) and 0 <= b < 256, np.uint8), "scalar"),
     "bool_": ("NumPy integer or bool scalar", _when(lambda b: b in (0.0, 1.0), np.bool_), "scalar"),
@@ -52,10 +54,12 @@ KINDS = {
     "tuple": ("list, tuple (nested)", lambda b: (b,), "array"),
     "nested list": ("list, tuple (nested)", lambda b: [[b], [b]], "array"),
     "list of Fractions": ("list, tuple (nested)", lambda b: [Fraction(b)], "array"),
-    "float32 array": ("NumPy array of bool, integers, float16/32/64", lambda b: np.array([b], np.float32), "array"),
-    "int array": ("NumPy array of bool, integers, float16/32/64", _when(_integral, lambda b: np.array([b], int)),
+    "float32 array": (FLOAT32_ROW, lambda b: np.array([b], np.float32), "array32"),
+    "float32 beside float64": ("float32 beside a float64 argument (array, NumPy scalar, or a curve's float64 keys)",
+                               lambda b: np.float32(b), "scalar"),
+    "int array": ("NumPy array of bool, integers, float16/64", _when(_integral, lambda b: np.array([b], int)),
                   "array"),
-    "bool array": ("NumPy array of bool, integers, float16/32/64",
+    "bool array": ("NumPy array of bool, integers, float16/64",
                    _when(lambda b: b in (0.0, 1.0), lambda b: np.array([b], bool)), "array"),
     "object array": ("object array of real numbers (Fraction, Decimal, int)",
                      lambda b: np.array([Fraction(b), Decimal(repr(b))], dtype=object), "array"),
@@ -134,11 +138,19 @@ ARRAY_ENTRY_POINTS = {
 }
 
 
+#: The entry points whose other inputs are Python floats, so that one float32 argument
+#: promotes to float32 (NumPy 2: Python numbers are weak).  The curves' own keys are float64
+#: in the others (Spline([...]), CubicBezier(0.25, ...)): float32 there promotes to float64.
+FLOAT32_ENTRIES = {"inverse", "inverse fast", "inverse_hermite", "CubicBezier"}
+
+
 def _cells():
     """Every (entry point, argument, kind) where the kind can denote the argument's value."""
     for entry, (bases, _) in ENTRY_POINTS.items():
         for name in bases:
             for kind, (_, make, _) in KINDS.items():
+                if kind == "float32 beside float64" and entry in FLOAT32_ENTRIES:
+                    continue                    # no float64 argument beside it there
                 if make(bases[name]) is not NA:
                     yield pytest.param(entry, name, kind, id=f"{entry}-{name}-{kind}")
 
@@ -164,6 +176,14 @@ def test_contract_cell(entry, name, kind):
             return
         result = call(arguments)
         reference = call(dict(bases, **{name: _as_floats(value)}))
+    if outcome in ("scalar32", "array32"):
+        if entry in FLOAT32_ENTRIES:
+            want = np.float32 if outcome == "scalar32" else np.ndarray
+            assert type(result) is want and np.asarray(result).dtype == np.float32, type(result)
+            # these inputs are exact in float32 and their roots not near a float32 midpoint
+            assert np.array_equal(result, np.asarray(reference).astype(np.float32), equal_nan=True)
+            return
+        outcome = outcome[:-2]          # a float64 curve: float64, as NumPy promotes
     if outcome == "scalar":
         assert type(result) is float, type(result)
         assert result == reference or (np.isnan(result) and np.isnan(reference))
@@ -223,13 +243,23 @@ def test_arguments_that_do_not_broadcast_are_named(entry):
 
 
 def test_the_matrix_covers_every_row_of_the_contract_and_prints_its_size(capsys):
-    rows = {row for row, _, _ in KINDS.values()} | {"arguments that do not broadcast"}
+    rows = {row for row, _, _ in KINDS.values()} | {"arguments that do not broadcast",
+                                                    "a Python float beyond float32's range beside float32 arguments"}
     assert rows == set(CONTRACT)
     cells = len(list(_cells()))
     with capsys.disabled():
         print(f"\ncontract matrix: {len(ENTRY_POINTS)} entry points x their arguments x {len(KINDS)} kinds = "
               f"{cells} cells (where the kind can denote the value), {len(ARRAY_ENTRY_POINTS)} key arrays x 15 "
               f"kinds, 4 JAX entry points x 15 kinds")
+
+
+@pytest.mark.parametrize("entry", sorted(FLOAT32_ENTRIES))
+def test_a_python_float_beyond_float32_beside_float32_arguments_is_refused_by_name(entry):
+    bases, call = ENTRY_POINTS[entry]
+    names = list(bases)
+    arguments = {n: np.float32(v) for n, v in bases.items()}
+    arguments[names[-1]] = 1e300
+    _check_refusal(ValueError, names[-1], lambda: call(arguments))
 
 
 def test_the_docs_table_is_the_contract():

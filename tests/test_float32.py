@@ -147,3 +147,39 @@ def test_exact_roots_on_the_float32_grid_agree_with_the_oracle():
     for row, t in zip(zip(*(a.tolist() for a in (x0, x1, x2, x3, y))), got.tolist()):
         e = oracle.expected32(*row)
         assert t == e or (np.isnan(t) and np.isnan(e)), (row, t, e)
+
+
+def test_cubic_bezier_float32_is_correctly_rounded():
+    rng = np.random.default_rng(25)
+    p1x, p2x = rng.random(300).astype(F32), rng.random(300).astype(F32)
+    p1x[:40] = 0.0
+    p2x[40:80] = 1.0
+    x = rng.random(300).astype(F32) ** 3
+    for a, b, v in zip(p1x.tolist(), p2x.tolist(), x.tolist()):
+        curve = pchip.CubicBezier(F32(a), F32(0.5), F32(b), F32(0.5))
+        t = curve.parameter(F32(v))
+        assert type(t) is np.float32
+        # the CSS curve is the Hermite segment (0, 1, 3 p1x, 3 (1 - p2x)): exact in doubles here
+        assert t == oracle.expected32_hermite(0.0, 1.0, 3 * a, 3 * (1 - b), v), (a, b, v, t)
+    assert type(pchip.CubicBezier(0.25, 0.1, 0.25, 1.0).parameter(F32(0.5))) is float   # float64 points
+
+
+@pytest.mark.parametrize("knots, log", [(None, False), ([0.0, 0.5, 2.0, 2.25, 7.0], False), (None, True)])
+def test_spline_float32_locates_the_correctly_rounded_t_and_keeps_float32(knots, log):
+    values = np.array([1e-3, 2.5, 2.5, 7.0, 1e4], F32)
+    curve = pchip.Spline(values, knots=None if knots is None else np.array(knots, F32), log=log)
+    rng = np.random.default_rng(26)
+    y = np.exp(rng.uniform(np.log(1e-3), np.log(1e4), 400)).astype(F32)
+    k, t = curve.locate(y)
+    u = curve.inverse(y)
+    assert t.dtype == np.float32 and u.dtype == np.float32 and curve(u).dtype == np.float32
+    tables = curve.inverse_tables
+    for kk, tt, yy in zip(k.tolist(), t.tolist(), y.tolist()):
+        w = float(np.log(np.float64(yy))) if log else yy
+        x1, x2, m1, m2 = (float(a[kk]) for a in (tables.keys, tables.keys[1:], tables.m_left, tables.m_right))
+        if x1 == x2:
+            continue                    # a plateau: its first u (t = 0), by the clamping rule
+        assert tt == oracle.expected32_hermite(x1, x2, m1, m2, w), (kk, tt, yy)
+    # u is the float64 u of the float32 y, rounded once
+    assert np.array_equal(u, np.asarray(curve.inverse(y.astype(np.float64))).astype(F32))
+    assert pchip.Spline(values.astype(np.float64)).inverse(y).dtype == np.float64
