@@ -12,6 +12,7 @@ import jax.numpy as jnp
 import numpy as np
 from jax import lax
 
+from . import _jax32
 from . import exact_roots as _exact_roots  # noqa: E402
 from ._core.inversions import bezier_encoded  # noqa: E402
 from ._core import tangents as _tangents  # noqa: E402
@@ -21,9 +22,11 @@ from .fusible import reciprocal as _fusible_reciprocal  # noqa: E402
 from .hermite import hermite, hermite_derivative  # noqa: E402
 from .solver import DEFAULT_METHOD, check_method, check_monotone_tangents, inverse_hermite_on, inverse_on  # noqa: E402
 from .piecewise import InverseTables, curve_inverse  # noqa: E402
-from .validation import NotRealError, broadcast, check_finite, check_unit, real_array  # noqa: E402
+from .validation import (NotRealError, broadcast, check_finite, check_unit, float32_arrays,  # noqa: E402
+                         promotes_to_float32, real_array)
 
-__all__ = ["X64_HELP", "require_x64", "JaxBackend", "BACKEND", "COMPILER_OPTIONS", "pchip_value", "inverse_unjitted", "inverse",
+__all__ = ["X64_HELP", "X32_HELP", "require_x64", "x64_enabled", "in_float32", "inverse32_unjitted",
+           "inverse_hermite32_unjitted", "bezier_parameter32_unjitted", "JaxBackend", "BACKEND", "COMPILER_OPTIONS", "pchip_value", "inverse_unjitted", "inverse",
            "inverse_hermite_unjitted", "inverse_hermite", "real_jax_array", "spline_inverse", "device_tables", "bezier_parameter_unjitted",
            "bezier_parameter"]
 
@@ -34,8 +37,35 @@ X64_HELP = ("pchip.jax computes in float64, but JAX's 64-bit mode is off: call "
 
 def require_x64():
     """Raise RuntimeError (saying how to enable it) unless JAX's 64-bit mode is on."""
-    if jax.dtypes.canonicalize_dtype(jnp.float64) != jnp.float64:
+    if not x64_enabled():
         raise RuntimeError(X64_HELP)
+
+
+def x64_enabled():
+    return jax.dtypes.canonicalize_dtype(jnp.float64) == jnp.float64
+
+
+X32_HELP = ("{name} is float64, but JAX's 64-bit mode is off: pass float32 values to compute in "
+            "float32, or turn 64-bit mode on (jax.config.update('jax_enable_x64', True) at the start "
+            "of your program, or `with jax.enable_x64(True):`) to compute in float64")
+
+
+def in_float32(names, values):
+    """Whether an inversion runs in float32: in JAX's default mode always (a float64 NumPy argument
+    is refused, naming it: JAX would narrow it silently), with 64-bit mode on where NumPy's
+    promotion of the arguments (Python numbers weak) gives float32."""
+    dtypes = []
+    for name, v in zip(names, values):
+        dtype = getattr(v, "dtype", None)
+        if dtype is not None and not isinstance(v, np.ma.MaskedArray) or isinstance(v, (jax.Array, jax.core.Tracer)):
+            dtypes.append((name, np.dtype(dtype)))
+    if not x64_enabled():
+        for name, dtype in dtypes:
+            if dtype.kind == "f" and dtype.itemsize >= 8:
+                raise RuntimeError(X32_HELP.format(name=name))
+        return True
+    return promotes_to_float32([np.zeros((), dtype) if isinstance(v, (jax.Array, jax.core.Tracer)) else v
+                                for v, dtype in zip(values, (getattr(v, "dtype", None) for v in values))])
 
 
 _SIGN_OFF = 0x7FFFFFFFFFFFFFFF
@@ -291,14 +321,16 @@ def _inverse_jvp(method, primals, tangents):
     return t, _implicit_dt(x1, x2, m1, m2, y, t, dy, dP)
 
 
-def _implicit_dt(x1, x2, m1, m2, y, t, dy, dP):
+def _implicit_dt(x1, x2, m1, m2, y, t, dy, dP, less=None):
     """dt = (dy - dP) / P'(t) from P(t) = y (implicit function theorem); 0 where
-    y is clamped (outside the segment) or x1 == x2."""
+    y is clamped (outside the segment) or x1 == x2.  ``less``: the ordered comparison
+    of the arrays' format (float64's by default)."""
+    less = BACKEND.less if less is None else less
     slope = hermite_derivative(x1, x2, m1, m2, t)
     # Ordered from the bits: XLA reads a subnormal y as 0, which is not inside (0, x2).
-    up = BACKEND.less(x1, x2)
+    up = less(x1, x2)
     lo, hi = jnp.where(up, x1, x2), jnp.where(up, x2, x1)
-    inside = BACKEND.less(lo, y) & BACKEND.less(y, hi)
+    inside = less(lo, y) & less(y, hi)
     # One factor on (dy - dP), so that reverse mode carries it too: 1 / P'(t)
     # inside, 0 where clamped, NaN where y or t is NaN (a NaN branch of a
     # `where` on the tangents would not be linear, and grad would drop it).
@@ -362,6 +394,66 @@ def _inverse_jit(x0, x1, x2, x3, y, method):
     return inverse_unjitted(x0, x1, x2, x3, y, method)
 
 
+def _float32_broadcast(names, arrays):
+    """float32 JAX arrays of one shape (NumPy's rounding for Python floats); TypeError or ValueError naming
+    an argument that is not real or beyond float32's range."""
+    out = []
+    for name, a in zip(names, arrays):
+        if isinstance(a, (jax.Array, jax.core.Tracer)):
+            if not (jnp.issubdtype(a.dtype, jnp.floating) or jnp.issubdtype(a.dtype, jnp.integer)
+                    or a.dtype == jnp.bool_):
+                raise NotRealError(f"{name} must be a real number or an array of real numbers, got dtype {a.dtype}")
+            out.append(jnp.asarray(a, dtype=jnp.float32))
+        else:
+            out.append(jnp.asarray(np.asarray(float32_arrays((name,), (a,))[0], dtype=np.float32)))
+    return broadcast(names, out, jnp)
+
+
+def _less32(a, b):
+    return _jax32.ordered32(a) < _jax32.ordered32(b)
+
+
+@functools.partial(jax.custom_jvp, nondiff_argnums=(5,))
+def inverse32_unjitted(x0, x1, x2, x3, y, method):
+    """The float32 inverse (:mod:`pchip._jax32`) on float32 arrays of one shape, unjitted and
+    unchecked, differentiable by the implicit function theorem (in float32)."""
+    return _jax32.inverse32_on(x0, x1, x2, x3, y, method)
+
+
+@inverse32_unjitted.defjvp
+def _inverse32_jvp(method, primals, tangents):
+    x0, x1, x2, x3, y = primals
+    t = inverse32_unjitted(x0, x1, x2, x3, y, method)
+    _, dP = jax.jvp(functools.partial(pchip_value, t=t), (x0, x1, x2, x3), tuple(tangents[:4]))
+    m1 = _tangent(x1 - x0, x2 - x1)
+    m2 = _tangent(x2 - x1, x3 - x2)
+    return t, _implicit_dt(x1, x2, m1, m2, y, t, tangents[4], dP, less=_less32)
+
+
+@_jit_outermost("method")
+def _inverse32_jit(x0, x1, x2, x3, y, method):
+    return inverse32_unjitted(x0, x1, x2, x3, y, method)
+
+
+@functools.partial(jax.custom_jvp, nondiff_argnums=(5,))
+def inverse_hermite32_unjitted(x1, x2, m1, m2, y, method):
+    """The float32 per-segment inverse, differentiable."""
+    return _jax32.inverse_hermite32_on(x1, x2, m1, m2, y, method)
+
+
+@inverse_hermite32_unjitted.defjvp
+def _hermite32_jvp(method, primals, tangents):
+    x1, x2, m1, m2, y = primals
+    t = inverse_hermite32_unjitted(x1, x2, m1, m2, y, method)
+    _, dP = jax.jvp(functools.partial(hermite, t=t), (x1, x2, m1, m2), tuple(tangents[:4]))
+    return t, _implicit_dt(x1, x2, m1, m2, y, t, tangents[4], dP, less=_less32)
+
+
+@_jit_outermost("method")
+def _inverse_hermite32_jit(x1, x2, m1, m2, y, method):
+    return inverse_hermite32_unjitted(x1, x2, m1, m2, y, method)
+
+
 def inverse(x0, x1, x2, x3, y, *, method: str = DEFAULT_METHOD) -> jax.Array:
     """Inverse PCHIP in JAX (float64): t in [0, 1] with PCHIP(x0, x1, x2, x3, t) = y.
 
@@ -402,7 +494,10 @@ def inverse(x0, x1, x2, x3, y, *, method: str = DEFAULT_METHOD) -> jax.Array:
     (0.25, 1.0)
     """
     check_method(method)
-    args = _float64_broadcast(("x0", "x1", "x2", "x3", "y"), (x0, x1, x2, x3, y))
+    names = ("x0", "x1", "x2", "x3", "y")
+    if in_float32(names, (x0, x1, x2, x3, y)):
+        return _inverse32_jit(*_float32_broadcast(names, (x0, x1, x2, x3, y)), method=method)
+    args = _float64_broadcast(names, (x0, x1, x2, x3, y))
     return _inverse_jit(*args, method=method)
 
 
@@ -436,10 +531,12 @@ def inverse_hermite(x1, x2, m1, m2, y, *, method=DEFAULT_METHOD):
     inside a user's jit they cannot be, and a non-monotone segment gives a
     meaningless t."""
     check_method(method)
-    args = _float64_broadcast(("x1", "x2", "m1", "m2", "y"), (x1, x2, m1, m2, y))
+    names = ("x1", "x2", "m1", "m2", "y")
+    single = in_float32(names, (x1, x2, m1, m2, y))
+    args = (_float32_broadcast if single else _float64_broadcast)(names, (x1, x2, m1, m2, y))
     if not any(isinstance(a, jax.core.Tracer) for a in args[:4]):
-        check_monotone_tangents(*(np.asarray(a) for a in args[:4]))
-    return _inverse_hermite_jit(*args, method=method)
+        check_monotone_tangents(*(np.asarray(a, dtype=np.float64) for a in args[:4]))
+    return (_inverse_hermite32_jit if single else _inverse_hermite_jit)(*args, method=method)
 
 
 def device_tables(tables):
@@ -517,11 +614,35 @@ def bezier_parameter(p1x, p2x, x) -> jax.Array:
     >>> float(t)
     0.5
     """
-    args = _float64_broadcast(("p1x", "p2x", "x"), (p1x, p2x, x))
-    for name, a in zip(("p1x", "p2x", "x"), args):
+    names = ("p1x", "p2x", "x")
+    single = in_float32(names, (p1x, p2x, x))
+    args = (_float32_broadcast if single else _float64_broadcast)(names, (p1x, p2x, x))
+    for name, a in zip(names, args):
         if not isinstance(a, jax.core.Tracer):
             # NaN progress gives NaN; a control point must be a number (CubicBezier's words)
             if name != "x":
                 check_finite(name, a)
             check_unit(name, a, allow_nan=name == "x")
-    return _bezier_parameter_jit(*args)
+    return (_bezier_parameter32_jit if single else _bezier_parameter_jit)(*args)
+
+
+@jax.custom_jvp
+def bezier_parameter32_unjitted(p1x, p2x, x):
+    """The float32 CSS timing-function inverse (:mod:`pchip._jax32`), differentiable."""
+    return _jax32.bezier_parameter32_on(p1x, p2x, x)
+
+
+@bezier_parameter32_unjitted.defjvp
+def _bezier_parameter32_jvp(primals, tangents):
+    p1x, p2x, x = primals
+    t = bezier_parameter32_unjitted(p1x, p2x, x)
+    dp1x, dp2x, dx = tangents
+    _, dcurve = jax.jvp(lambda a, b: bezier_x(a, b, t), (p1x, p2x), (dp1x, dp2x))
+    slope = bezier_slope(p1x, p2x, t)
+    safe = jnp.where(slope > 0, slope, 1.0)
+    return t, jnp.where(slope > 0, (dx - dcurve) / safe, 0.0)
+
+
+@_jit_outermost(())
+def _bezier_parameter32_jit(p1x, p2x, x):
+    return bezier_parameter32_unjitted(p1x, p2x, x)

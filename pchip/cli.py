@@ -1,4 +1,4 @@
-"""The command line: ``python -m pchip {reproduce,render,report,figures,verify,readme,shard,camera,evaluate} ...``.
+"""The command line: ``python -m pchip {reproduce,render,report,figures,verify,readme,shard,camera,evaluate,exhaustive} ...``.
 
 This is the only module that talks to the user.  The modules below it raise
 ``ValueError`` or ``OSError`` with a clear message; here they become one line
@@ -222,6 +222,26 @@ def _evaluate(args):
         print(args.plot)
 
 
+def _exhaustive(args):
+    from .study import exhaustive
+    summary = exhaustive.run(args.out or Path("."), n_segments=args.segments,
+                             values_per_segment=args.values_per_segment, scheduler=args.scheduler,
+                             workers=args.workers, progress=sys.stderr.isatty())
+    print(f"{summary['values']:,} float32 values of {summary['segments']} segments checked "
+          f"({summary['engine']}): {summary['not_correctly_rounded']} not correctly rounded; "
+          f"fast within {summary['fast_max_ulps']} ulp(s) of them; "
+          f"{summary['double_rounding_ties']} float64 roots rounded to float32 wrong (double rounding)")
+    print(Path(args.out or ".") / "exhaustive.json")
+    if summary["not_correctly_rounded"] or summary["cross_check_disagreements"]:
+        for bad in summary["first_failures"]:
+            print(f"error: segment {bad['segment']} (shard {bad['shard']}): y = {bad['y']!r} gives "
+                  f"{bad['accurate']!r}, the nearest float32 is {bad['nearest']!r}", file=sys.stderr)
+        if summary["cross_check_disagreements"]:
+            print(f"error: the filter and fractions disagree on {summary['cross_check_disagreements']} "
+                  f"sampled values", file=sys.stderr)
+        raise _Failed
+
+
 #: The artefacts ``reproduce --only`` takes (pchip.study.artefacts.ARTEFACTS, listed here so that
 #: --help needs no study import).
 _ARTEFACTS = ("root_selection", "robustness", "hypotheses", "error_split", "fig4_base", "solvers_in_use",
@@ -362,6 +382,26 @@ def build_parser(prog=None):
                    help="also draw the study's error figure with your solver on top of the study's solvers, "
                         "on the same cases (runs them too, in Python: slower than the measurement)")
     p.set_defaults(func=_evaluate)
+
+    p = sub.add_parser("exhaustive", help="check every float32 value of committed float32 segments (Dask)",
+                       description="Check pchip.inverse on float32 inputs against an exact decision, for every "
+                                   "float32 y of each committed float32 PCHIP segment: accurate must be the "
+                                   "nearest float32 to the exact root, fast within a few ulps.  The values are "
+                                   "split into shards run by Dask distributed: on this machine's cores (a "
+                                   "LocalCluster) unless --scheduler names a cluster.  Finished shards are kept "
+                                   "in OUT/exhaustive_shards and not recomputed when the command is run again; "
+                                   "the result is OUT/exhaustive.json.  The full run takes about half an hour "
+                                   "on 2 cores (README).")
+    p.add_argument("--segments", metavar="N", type=bounded_int(1, 10 ** 6),
+                   help="check the first N committed segments only (default: all)")
+    p.add_argument("--values-per-segment", metavar="N", type=bounded_int(1, 2 ** 32),
+                   help="check each segment's first N values only, from x1 on (default: every one)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="a running Dask scheduler, e.g. tcp://host:8786 (default: a LocalCluster here)")
+    p.add_argument("--workers", metavar="N", type=bounded_int(1, 4096),
+                   help="workers of the LocalCluster (default: one per core; ignored with --scheduler)")
+    _out_option(p, "where exhaustive.json and the finished shards go")
+    p.set_defaults(func=_exhaustive)
     return parser
 
 
@@ -371,7 +411,7 @@ class _Failed(Exception):
 
 #: Modules of the extras, and the extra that brings each.
 _EXTRAS = {"matplotlib": "study", "tqdm": "study", "gmpy2": "study", "PIL": "study", "sympy": "symbolic",
-           "jax": "jax", "jaxlib": "jax"}
+           "jax": "jax", "jaxlib": "jax", "dask": "study", "distributed": "study"}
 
 
 def _on_interrupt(signum, frame):
@@ -400,7 +440,7 @@ def main(argv=None):
 
 
 #: The commands whose --out is a folder they write (report and readme read theirs, so it must exist).
-_WRITES_INTO_OUT = ("reproduce", "render", "figures", "verify")
+_WRITES_INTO_OUT = ("reproduce", "render", "figures", "verify", "exhaustive")
 
 
 def _prepare_outputs(args):

@@ -28,7 +28,7 @@ import numpy as np
 
 from ._core.tangents import exact as exact_tangent
 
-__all__ = ["DOUBLE", "SINGLE", "pchip_root", "hermite_root", "bezier_root", "pchip_roots", "hermite_roots",
+__all__ = ["DOUBLE", "SINGLE", "single_bits", "pchip_root", "hermite_root", "bezier_root", "pchip_roots", "hermite_roots",
            "bezier_roots", "pchip_roots32", "hermite_roots32", "bezier_roots32"]
 
 _UNIT = 1074            # values in units of 2^-1074
@@ -70,6 +70,7 @@ def _t_units(b):
 
 
 def _bits32(t):
+    """The bit pattern of the float32 nearest t (t a start: where it was rounded does not matter)."""
     return struct.unpack("<i", struct.pack("<f", t))[0]
 
 
@@ -89,8 +90,33 @@ class _Grid(NamedTuple):
     units: Callable
 
 
+def _single_value(b):
+    """The float32 with bit pattern b >= 0, as a Python float, by integer arithmetic and ldexp (a
+    double op on normal doubles: no float32 operation, which XLA's threads flush when subnormal)."""
+    exponent, mantissa = b >> 23, b & ((1 << 23) - 1)
+    if exponent == 0:
+        return math.ldexp(mantissa, -149)
+    return math.ldexp(mantissa | (1 << 23), exponent - 150)
+
+
+def single_bits(v):
+    """The bit pattern of the float32 equal to the Python float v (a float32 value; NaN and +-inf too)."""
+    if v != v:
+        return 0x7FC00000
+    sign = 0x80000000 if math.copysign(1.0, v) < 0 else 0
+    v = abs(v)
+    if v == math.inf:
+        return sign | 0x7F800000
+    if v == 0.0:
+        return sign
+    m, e = math.frexp(v)                  # v = m 2^e, 1/2 <= m < 1, exact
+    if e <= -126:                         # subnormal float32: v = k 2^-149
+        return sign | int(math.ldexp(v, 149))
+    return sign | ((e + 126) << 23) | (int(math.ldexp(m, 24)) & 0x7FFFFF)
+
+
 DOUBLE = _Grid(_ONE_BITS, _bits, _double, _t_units)
-SINGLE = _Grid(_ONE_BITS_32, _bits32, lambda b: float(struct.unpack("<f", struct.pack("<i", b))[0]), _t_units32)
+SINGLE = _Grid(_ONE_BITS_32, _bits32, _single_value, _t_units32)
 
 
 def _kind(v):
@@ -257,7 +283,11 @@ def _vectorised(root, grid=DOUBLE):
     dtype = np.float64 if grid is DOUBLE else np.float32
 
     def roots(*arrays):
-        return np.array([root(*row, grid=grid) for row in zip(*(a.tolist() for a in arrays))], dtype=dtype)
+        found = [root(*row, grid=grid) for row in zip(*(a.tolist() for a in arrays))]
+        if grid is DOUBLE:
+            return np.array(found, dtype=np.float64)
+        # from the bits: a conversion to a subnormal float32 would be flushed on XLA's threads
+        return np.array([single_bits(t) for t in found], dtype=np.uint32).view(np.float32)
     roots.__doc__ = (f"{root.__name__} over 1-d arrays (the last one: the solver's candidates), "
                      f"rounded to {dtype.__name__}.")
     return roots

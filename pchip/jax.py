@@ -1,10 +1,24 @@
 """The JAX backend: the project's inverse PCHIP, per segment, per spline and per CSS curve.
 
-Everything here computes in float64, and JAX computes in float32 unless its
-64-bit mode is on.  Importing this module changes no JAX setting (JAX's
-documentation leaves the flag to the program, set once at its start); a
-function called while 64-bit mode is off raises a ``RuntimeError`` that says
-how to turn it on::
+Two precisions, chosen by the arguments as NumPy chooses:
+
+* **float32** (JAX's default mode, GPUs, TPUs): :func:`inverse`,
+  :func:`inverse_hermite` and :func:`bezier_parameter` run the float32 kernel
+  of :mod:`pchip._jax32` -- no float64 operation inside the traced kernel
+  (float-float arithmetic where the certificate needs more), float32 out.
+  ``accurate`` is the float32 nearest the exact root of the float32 inputs,
+  the same bits as NumPy's float32 ``accurate``; ``fast`` is within 2 float32
+  ulps.  In the default mode every call computes in float32 (Python numbers
+  are float32 there); a float64 NumPy argument is refused with a
+  ``RuntimeError`` naming it (JAX would narrow it silently).  With 64-bit
+  mode on, float32 arguments (alone or with Python numbers) still compute in
+  float32.  ``inverse32_unjitted``, ``inverse_hermite32_unjitted`` and
+  ``bezier_parameter32_unjitted`` are the float32 kernels before ``jit``.
+* **float64**: everything else, including :meth:`pchip.Spline.inverse` with
+  ``backend="jax"``, needs JAX's 64-bit mode.  Importing this module changes
+  no JAX setting (JAX's documentation leaves the flag to the program, set
+  once at its start); a float64 function called while 64-bit mode is off
+  raises a ``RuntimeError`` that says how to turn it on::
 
     import jax
     jax.config.update("jax_enable_x64", True)      # at the start of the program
@@ -71,8 +85,10 @@ boundary in ``tests/test_jax.py`` and ``tests/test_whole_range.py``:
 
 from __future__ import annotations
 
-from ._jax import (BACKEND, COMPILER_OPTIONS, X64_HELP, bezier_parameter, bezier_parameter_unjitted, inverse,
-                   inverse_hermite, inverse_hermite_unjitted, inverse_unjitted, require_x64)
+from ._jax import (BACKEND, COMPILER_OPTIONS, X64_HELP, bezier_parameter, bezier_parameter32_unjitted,
+                   bezier_parameter_unjitted, inverse, inverse32_unjitted, inverse_hermite, inverse_hermite32_unjitted,
+                   inverse_hermite_unjitted, inverse_unjitted, require_x64)
 
 __all__ = ["X64_HELP", "require_x64", "inverse", "inverse_hermite", "bezier_parameter", "inverse_unjitted",
-           "inverse_hermite_unjitted", "bezier_parameter_unjitted", "BACKEND", "COMPILER_OPTIONS"]
+           "inverse_hermite_unjitted", "bezier_parameter_unjitted", "inverse32_unjitted", "inverse_hermite32_unjitted",
+           "bezier_parameter32_unjitted", "BACKEND", "COMPILER_OPTIONS"]

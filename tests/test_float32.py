@@ -183,3 +183,15 @@ def test_spline_float32_locates_the_correctly_rounded_t_and_keeps_float32(knots,
     # u is the float64 u of the float32 y, rounded once
     assert np.array_equal(u, np.asarray(curve.inverse(y.astype(np.float64))).astype(F32))
     assert pchip.Spline(values.astype(np.float64)).inverse(y).dtype == np.float64
+
+
+def test_the_double_rounding_case_of_the_exhaustive_check():
+    # results/exhaustive.json counts one value of its 1.45e9 where the float64 root, rounded to
+    # float32, is not the nearest float32: the float64 root is a float32 midpoint.  Committed here.
+    keys = [F32(0.9999990463256836), F32(1.0), F32(2.0), F32(1048578.0)]
+    y = F32(1.7106213569641113)
+    t64 = pchip.inverse(*(float(k) for k in keys), float(y))
+    assert ties(np.array([t64]))[0]
+    exact = oracle.expected32(*(float(k) for k in keys), float(y))
+    assert np.float32(t64) != exact
+    assert pchip.inverse(*keys, y) == exact

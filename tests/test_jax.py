@@ -148,15 +148,20 @@ import jax, jax.numpy as jnp
 import pchip, pchip.jax as pj
 from pchip import Spline
 assert jnp.ones(3).dtype == jnp.float32, "importing pchip.jax changed JAX's default dtype"
-for call in (lambda: pj.inverse(0.0, 1.0, 2.0, 3.0, 1.5),
-             lambda: pj.inverse_hermite(0.0, 1.0, 1.0, 1.0, 0.5),
+import numpy as np
+# default mode: float32 in, float32 out (the float32 kernel); float64 inputs refused by name
+t32 = pj.inverse(0.0, 1.0, 2.0, 3.0, 1.5)
+assert t32.dtype == jnp.float32 and float(t32) == 0.5
+assert pj.inverse_hermite(0.0, 1.0, 1.0, 1.0, 0.5).dtype == jnp.float32
+for call in (lambda: pj.inverse(np.zeros(2), 1.0, 2.0, 3.0, 1.5),
+             lambda: pj.inverse_hermite(0.0, 1.0, 1.0, np.float64(1.0), 0.5),
              lambda: Spline([0.0, 1.0, 3.0]).inverse(2.0, backend="jax")):
     try:
         call()
     except RuntimeError as exc:
         assert "jax_enable_x64" in str(exc) and "jax.enable_x64" in str(exc), exc
     else:
-        raise AssertionError("no error in float32 mode")
+        raise AssertionError("no error for float64 in float32 mode")
 with jax.enable_x64(True):
     t = pj.inverse(0.0, 1.0, 2.0, 3.0, 1.5)
     assert t.dtype == jnp.float64 and float(t) == pchip.inverse(0.0, 1.0, 2.0, 3.0, 1.5)

@@ -34,7 +34,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
-__all__ = ["MARGIN", "budget", "derive"]
+__all__ = ["MARGIN", "budget", "derive", "budget_single", "derive_single"]
 
 U = Fraction(1, 2 ** 53)
 MARGIN = 16
@@ -72,6 +72,48 @@ def budget():
     return relative, absolute, items
 
 
+U_SINGLE = Fraction(1, 2 ** 24)
+#: The float-float harmonic tangents of the float32 kernel (:mod:`pchip._jax32`) reach 2^-43 of
+#: themselves in ``tests/test_jax32.py``; the budget takes twice that.
+SINGLE_TANGENT_ERROR = Fraction(1, 2 ** 42)
+
+
+def budget_single():
+    """(relative, absolute, items): the float32 certificate's budget (:mod:`pchip._jax32`).
+
+    The float32 kernel evaluates the residual directly at the two float32
+    midpoints around its Newton iterate t1, each midpoint an exact float-float
+    pair (t1, +-ulp / 2), by Horner's rule in float-float (u = 2^-24):
+
+    * coefficients A, B: four sloppy float-float additions (2 u^2 each) and
+      one float-float times float product (2 u^2), each relative to its share of M;
+    * Horner: three float-float times float-float products (the dropped
+      lo * lo and two rounded cross terms, 5 u^2 with the renormalisation)
+      and three additions (2 u^2), each partial result bounded by M;
+    * the harmonic tangents (:data:`SINGLE_TANGENT_ERROR`) and a neighbour
+      beyond 2^48 d1 replaced by 2^48 d1 (the tangent moves by 2^-48 of itself);
+    * flush to zero: after normalisation (max(|x1|, |x2|) in [1/2, 1)) a key
+      or a result below 2^-126 is lost, 2^-126 per operation of about 150
+      and 2^-125 per input, reaching the residual times at most 16.
+    """
+    u2 = U_SINGLE ** 2
+    items = {
+        "coefficients A, B": 4 * 2 * u2 + 2 * u2,
+        "Horner at a float-float midpoint": 3 * (5 * u2 + 2 * u2),
+        "harmonic tangents": SINGLE_TANGENT_ERROR,
+        "neighbour cap 2^48 d1": Fraction(1, 2 ** 48),
+    }
+    relative = sum(items.values())
+    absolute = 150 * 16 * Fraction(1, 2 ** 126) + 5 * 16 * Fraction(1, 2 ** 125)
+    return relative, absolute, items
+
+
+def derive_single():
+    """(relative, absolute) bound of the float32 certificate, from :func:`budget_single` with :data:`MARGIN`."""
+    relative, absolute, _ = budget_single()
+    return MARGIN * _power_above(relative), MARGIN * _power_above(absolute)
+
+
 def _power_above(v):
     """The smallest power of two >= v (exactly, for a positive Fraction)."""
     k = math.ceil(math.log2(v))
@@ -95,5 +137,9 @@ if __name__ == "__main__":                               # pragma: no cover
     lines.append(f"{'total (absolute)':28s} 2^{math.log2(ab):8.3f}")
     r, a = derive()
     lines.append(f"bound: 2^{math.log2(r):.0f} M + 2^{math.log2(a):.0f} (margin {MARGIN})")
+    rel, ab, parts = budget_single()
+    lines += [f"float32 {name:20s} 2^{math.log2(v):8.3f} M" for name, v in parts.items()]
+    r, a = derive_single()
+    lines.append(f"float32 bound: 2^{math.log2(r):.0f} M + 2^{math.log2(a):.0f} (margin {MARGIN})")
     import sys
     sys.stdout.write("\n".join(lines) + "\n")

@@ -90,13 +90,15 @@ def quadratic_start(be, s, a, b):
     return be.clip(g, 0.0, 1.0)
 
 
-def halley(be, s, a, b, iterations):
+def halley(be, s, a, b, iterations, converged_step=CONVERGED):
     """Solve a t + c2 t^2 + c3 t^3 = s (0 < s <= 1/2) by safeguarded Halley steps.
 
     Each step keeps a bracket [lo, hi] from the residual's sign; a step
-    leaving it is replaced by bisection.  A step of a few ulps counts as
-    converged and is taken as is, so that rounding noise in the residual's
-    sign near the root never triggers a bisection jump.
+    leaving it is replaced by bisection.  A step of a few ulps (at most
+    ``converged_step`` times t: 16 ulps of a double by default, the float32
+    kernel of :mod:`pchip._jax32` passes 2^-20) counts as converged and is
+    taken as is, so that rounding noise in the residual's sign near the root
+    never triggers a bisection jump.
     """
     c2 = 3.0 - 2.0 * a - b
     c3 = (a + b) - 2.0
@@ -111,7 +113,7 @@ def halley(be, s, a, b, iterations):
         lo = be.where(r < 0, t, lo)
         hi = be.where(r > 0, t, hi)
         t_new = t - be.divide(2.0 * r * dp, 2.0 * dp * dp - r * dpp)
-        converged = be.abs(t_new - t) <= CONVERGED * be.abs(t)
+        converged = be.abs(t_new - t) <= converged_step * be.abs(t)
         inside = converged | ((t_new >= lo) & (t_new <= hi))
         t = be.where(r == 0, t, be.where(inside, t_new, 0.5 * (lo + hi)))
     return t

@@ -17,8 +17,8 @@ from __future__ import annotations
 from .. import doubledouble as ddm
 from ..doubledouble import SPLIT
 
-__all__ = ["BOUND_RELATIVE", "BOUND_ABSOLUTE", "SMALLEST_T", "LARGEST_STEP", "residual_dd",
-           "certify", "encode"]
+__all__ = ["BOUND_RELATIVE", "BOUND_ABSOLUTE", "SMALLEST_T", "LARGEST_STEP", "SINGLE_BOUND_RELATIVE",
+           "SINGLE_BOUND_ABSOLUTE", "SINGLE_SMALLEST_T", "residual_dd", "certify", "encode"]
 
 #: The certificate's bound on its own rounding errors, relative to the sum of
 #: the residual's absolute terms M (derived by :mod:`pchip._core.bound`, with
@@ -31,6 +31,13 @@ BOUND_ABSOLUTE = 2.0 ** -990
 SMALLEST_T = 2.0 ** -960
 #: ... and only a Newton correction of at most 2^-49 t (Taylor's formula below).
 LARGEST_STEP = 2.0 ** -49
+
+#: The float32 kernel's bound (:mod:`pchip._jax32`: float-float residuals at the two
+#: float32 midpoints), derived by :func:`pchip._core.bound.derive_single` with the same
+#: margin of 2^4; it decides only roots t >= 2^-24.
+SINGLE_BOUND_RELATIVE = 2.0 ** -37
+SINGLE_BOUND_ABSOLUTE = 2.0 ** -110
+SINGLE_SMALLEST_T = 2.0 ** -24
 
 
 def residual_dd(t, A, B, C, D):

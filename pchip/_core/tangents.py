@@ -65,8 +65,11 @@ def harmonic(xp, d_prev, d_next, monotone=True, weights=None):
     small = xp.abs(d_prev) <= xp.abs(d_next)
     p = xp.where(small, d_prev, d_next)
     q = xp.where(small, d_next, d_prev)
-    a_p = xp.where(small, a_prev, a_next)
-    a_q = xp.where(small, a_next, a_prev)
+    if weights is None:                             # equal weights: no select of constants (a float64 one in JAX)
+        a_p = a_q = 0.5
+    else:
+        a_p = xp.where(small, a_prev, a_next)
+        a_q = xp.where(small, a_next, a_prev)
     valid = p != 0                                  # |q| >= |p|, so q != 0 too (or NaN)
     if monotone:
         valid = valid & ((p > 0) == (q > 0))

@@ -1,0 +1,396 @@
+"""The float32 inverse in JAX's default mode: float32 in, float32 out, no float64 in the traced kernel (private).
+
+TPUs have no float64 and JAX's default mode none either, so here every traced
+operation is a float32 or int32 one; the extra precision the certificate
+needs comes from float-float pairs (error-free transformations in float32,
+as the float64 kernel uses double-double).  :func:`inverse32_encoded` is,
+per element:
+
+1. **Conventions** (clamping, NaN, x1 == x2) on the ordered bit patterns, so
+   that XLA's flush of subnormals to zero cannot move a comparison.
+2. **Normalisation from the bits**: each input decoded as m 2^e (m an
+   integer below 2^24) and rebuilt times 2^-E, E chosen so that
+   max(|x1|, |x2|) is in [1/2, 1), oriented so that x2 > x1: subnormal
+   inputs are scaled exactly; a scaled value below 2^-126 is flushed (the
+   certificate's absolute bound covers it), one beyond the float32 range (a
+   far neighbour) is infinite, and a neighbour beyond 2^48 d1 counts as 2^48 d1.
+3. **Candidate**: the package's safeguarded Halley iteration on the ratios
+   (:func:`pchip._core.candidates.halley`, in float32), then one Halley step
+   on the residual evaluated from the keys in float-float.  ``fast`` stops here.
+4. **Certificate** (``accurate``): the residual at the two float32 midpoints
+   around t1, each an exact float-float pair, by Horner's rule in
+   float-float, read with the bound E = 2^-37 M + 2^-110
+   (:data:`pchip._core.certificate.SINGLE_BOUND_RELATIVE`, derived by
+   :func:`pchip._core.bound.derive_single`); decided only for t1 >= 2^-24.
+
+Targets within 2^-100 of x1 (normalised), roots below 2^-24 and the
+undecided rest go to the host, where :mod:`pchip.exact_roots` gives the
+correctly rounded float32 (``pure_callback`` inside a ``lax.cond``), for both
+methods.  ``accurate`` is therefore the float32 nearest the exact root: the
+same bits as NumPy's float32 ``accurate``, which gets there from the float64
+root (:mod:`pchip._core.binary32`).  ``fast`` is within 2 float32 ulps of the
+exact root (it is not NumPy's float32 ``fast`` bit for bit).
+"""
+from __future__ import annotations
+
+import math
+
+import jax.numpy as jnp
+import numpy as np
+from jax import lax
+
+from . import exact_roots
+from ._core.candidates import halley, quadratic_start
+from ._core.certificate import SINGLE_BOUND_ABSOLUTE, SINGLE_BOUND_RELATIVE, SINGLE_SMALLEST_T
+
+__all__ = ["BACKEND32", "ordered32", "widen_bits", "pchip32_encoded", "hermite32_encoded",
+           "bezier32_encoded", "inverse32_encoded", "inverse32_on", "inverse_hermite32_on", "bezier_parameter32_on"]
+
+#: A neighbour beyond this many times d1 counts as this (the tangent is 2 d1 to 2^-48).
+_CAP = np.float32(2.0 ** 48)
+#: Targets (y - x1, normalised) below this go to the host.
+_TINY_TARGET = np.float32(2.0 ** -100)
+#: A Halley step this small relative to t counts as converged (16 float32 ulps).
+_CONVERGED = 2.0 ** -20
+_ITERATIONS = 4
+_F32 = jnp.float32
+
+
+def _f(v):
+    return jnp.asarray(v, dtype=_F32)
+
+
+def ordered32(v):
+    """An int32 key with the order of the float32 numbers (-0 == +0), subnormals included."""
+    bits = lax.bitcast_convert_type(_f(v), jnp.int32)
+    return jnp.where(bits < 0, -(bits & 0x7FFFFFFF), bits)
+
+
+def _pow2(k):
+    """2^k as float32 for int32 k in [-126, 127], from the exponent bits."""
+    return lax.bitcast_convert_type((k + 127) << 23, _F32)
+
+
+class _Backend32:
+    """The few primitives the shared candidate functions need, in float32 JAX."""
+
+    where = staticmethod(jnp.where)
+    clip = staticmethod(jnp.clip)
+    abs = staticmethod(jnp.abs)
+    sqrt = staticmethod(jnp.sqrt)
+    maximum = staticmethod(jnp.maximum)
+    minimum = staticmethod(jnp.minimum)
+    isfinite = staticmethod(jnp.isfinite)
+    logical_not = staticmethod(jnp.logical_not)
+
+    @staticmethod
+    def divide(a, b):
+        return a * (1.0 / b)
+
+    @staticmethod
+    def some(mask):
+        return True
+
+    @staticmethod
+    def frexp(v):
+        """(m, e), v = m 2^e, 1/2 <= m < 1, for normal v from the bits (0 and the rest: e = 0)."""
+        raw = lax.bitcast_convert_type(v, jnp.int32)
+        biased = (raw & 0x7FFFFFFF) >> 23
+        normal = (biased > 0) & (biased < 255)
+        m = lax.bitcast_convert_type((raw & ~(0xFF << 23)) | (126 << 23), _F32)
+        return jnp.where(normal, m, 0.0 * v), jnp.where(normal, biased - 126, 0)
+
+    @staticmethod
+    def ldexp(v, k):
+        k = jnp.clip(k, -252, 254)
+        half = k // 2
+        return v * _pow2(jnp.clip(half, -126, 127)) * _pow2(jnp.clip(k - half, -126, 127))
+
+
+BACKEND32 = _Backend32()
+
+
+# --- float-float arithmetic (float32 pairs) ----------------------------------------
+
+def _two_sum(a, b):
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+def _quick(s, e):
+    hi = s + e
+    return hi, e - (hi - s)
+
+
+def _split(a):
+    """a = hi + lo with hi the leading 12 bits of a's significand (masked: no multiply that XLA
+    could fuse into a multiply-add) and lo the remaining 12 (exact)."""
+    hi = lax.bitcast_convert_type(lax.bitcast_convert_type(a, jnp.int32) & ~0xFFF, _F32)
+    return hi, a - hi
+
+
+def _two_prod(a, b):
+    """(hi, lo) with hi + lo = a b to within 2^-48 |a b|, from the four exact partial products of
+    the halves and TwoSums.  Every product here is exact, so XLA:CPU's contraction of a product
+    into a multiply-add cannot change a result (Dekker's form, e = ah bh - fl(a b) + ..., breaks
+    when the compiler fuses the rounded product into that subtraction)."""
+    ah, al = _split(a)
+    bh, bl = _split(b)
+    cross, e_cross = _two_sum(ah * bl, al * bh)
+    hi, e_hi = _two_sum(ah * bh, cross)
+    return _quick(hi, e_hi + (e_cross + al * bl))
+
+
+def _add(x, y):
+    s, e = _two_sum(x[0], y[0])
+    return _quick(s, e + (x[1] + y[1]))
+
+
+def _mul(x, y):
+    p, e = _two_prod(x[0], y[0])
+    return _quick(p, e + (x[0] * y[1] + x[1] * y[0]))
+
+
+def _mul_f(x, f):
+    p, e = _two_prod(x[0], f)
+    return _quick(p, e + x[1] * f)
+
+
+def _tangent_ff(seg, other):
+    """The harmonic tangent 2 seg other / (seg + other) in float-float (seg > 0; other capped at 2^48 seg)."""
+    g0, g1 = seg
+    cap = _CAP * g0
+    far = other[0] > cap
+    o = (jnp.where(far, cap, other[0]), jnp.where(far, 0.0, other[1]))
+    S = _add(o, seg)
+    m = 2.0 * g0 * (o[0] / S[0])
+    # m S = 2 o g exactly up to the correction (2 o g - m S) / S
+    og = _mul(o, seg)
+    mS = _mul_f(S, m)
+    numerator = (2.0 * og[0] - mS[0]) + (2.0 * og[1] - mS[1])
+    hi, lo = _quick(m, numerator / S[0])
+    positive = o[0] > 0
+    return jnp.where(positive, hi, 0.0), jnp.where(positive, lo, 0.0)
+
+
+def _horner(t, A, B, C, D):
+    """D + t (C + t (B + t A)) in float-float, t a float-float pair."""
+    v = A
+    for c in (B, C, D):
+        v = _add(_mul(v, t), c)
+    return v[0] + v[1]
+
+
+# --- the kernel -----------------------------------------------------------------------
+
+def _decode(v):
+    """(m, e, special): |v| = m 2^e with m an int32 below 2^24; special for inf and NaN."""
+    bits = lax.bitcast_convert_type(_f(v), jnp.int32)
+    mag = bits & 0x7FFFFFFF
+    biased = mag >> 23
+    frac = mag & 0x7FFFFF
+    m = jnp.where(biased == 0, frac, frac | 0x800000)
+    e = jnp.where(biased == 0, -149, biased - 150)
+    return m, e, biased == 255
+
+
+def _normalised(values, x1, x2):
+    """Each value times 2^-E (max(|x1|, |x2|) in [1/2, 1)), from its bits; oriented so that x2 > x1."""
+    big = jnp.where(ordered32(jnp.abs(x1)) >= ordered32(jnp.abs(x2)), x1, x2)
+    m, e, _ = _decode(big)
+    top = (lax.bitcast_convert_type(m.astype(_F32), jnp.int32) >> 23) - 127 + 1      # bit length of m
+    shift = -(e + top)
+    out = []
+    for v in values:
+        vm, ve, special = _decode(v)
+        k = ve + shift + 24
+        scaled = (vm.astype(_F32) * _f(2.0 ** -24)) * _pow2(jnp.clip(k, -126, 127))
+        scaled = jnp.where(k > 127, jnp.inf, jnp.where(k < -126, 0.0, scaled))
+        scaled = jnp.where(special, jnp.abs(_f(v)), scaled)
+        out.append(jnp.where(jnp.signbit(_f(v)), -scaled, scaled))
+    sign = jnp.where(ordered32(x2) < ordered32(x1), _f(-1.0), _f(1.0))
+    return [sign * v for v in out]
+
+
+def _conventions(x1, x2, y, others):
+    """(mask, value) of the inversions the conventions settle, from the ordered bits."""
+    o1, o2, oy = ordered32(x1), ordered32(x2), ordered32(y)
+    up = o1 < o2
+    below = jnp.where(up, oy <= o1, o1 <= oy)
+    above = jnp.where(up, o2 <= oy, oy <= o2)
+    same = o1 == o2
+    value = jnp.where(same, _f(0.5), jnp.where(below, _f(0.0), _f(1.0)))
+    nan = jnp.isnan(y) | ~(jnp.isfinite(x1) & jnp.isfinite(x2))
+    for v in others:
+        nan = nan | jnp.isnan(v)
+    return below | above | same | nan, jnp.where(nan, _f(np.nan), value)
+
+
+def _pair_where(c, a, b):
+    return jnp.where(c, a[0], b[0]), jnp.where(c, a[1], b[1])
+
+
+def _segment(n1, n2, ny, d1, m1, m2, fixed, value, accurate):
+    """t of the normalised, oriented segment with float-float tangents m1, m2 (see the module docstring).
+
+    Above s = 1/2 everything runs in the mirrored frame tau = 1 - t (the segment from x2 back to x1,
+    tangents swapped), where the residual near x2 keeps its relative accuracy; the float32 grid of
+    t is reached only at the end (t1 = 1 - tau1, exact or the final rounding) and the midpoints
+    around t1 are exact pairs in either frame.
+    """
+    inv_d1 = 1.0 / d1[0]
+    alpha, beta = m1[0] * inv_d1, m2[0] * inv_d1
+    lower = _two_sum(n1, -ny)                      # x1 - y
+    upper = _two_sum(n2, -ny)                      # x2 - y, from the keys: no cancellation near x2
+    n_lo = -(lower[0] + lower[1])
+    mirror = n_lo * inv_d1 > 0.5
+    s = jnp.where(mirror, upper[0] + upper[1], n_lo) * inv_d1
+    a, b = jnp.where(mirror, beta, alpha), jnp.where(mirror, alpha, beta)
+    u0 = jnp.clip(halley(BACKEND32, s, a, b, _ITERATIONS, _CONVERGED), 0.0, 1.0).astype(_F32)
+    tiny = ~mirror & (jnp.abs(n_lo) < _TINY_TARGET)
+    # the frame's cubic D + C u + B u^2 + A u^3 (increasing in u), in float-float
+    C = _pair_where(mirror, m2, m1)
+    other = _pair_where(mirror, m1, m2)
+    D = _pair_where(mirror, (-upper[0], -upper[1]), lower)
+    A = _add(_add(C, other), (-2.0 * d1[0], -2.0 * d1[1]))
+    B = _add(_add(_mul_f(d1, _f(3.0)), (-2.0 * C[0], -2.0 * C[1])), (-other[0], -other[1]))
+    # one more step on the residual from the keys, in float-float: Halley's (near a flat end
+    # Newton's would only halve the error)
+    r0 = _horner((u0, 0.0 * u0), A, B, C, D)
+    dp = C[0] + u0 * (2.0 * B[0] + 3.0 * A[0] * u0)
+    dpp = 2.0 * B[0] + 6.0 * A[0] * u0
+    step = 2.0 * r0 * dp / (2.0 * dp * dp - r0 * dpp)
+    step = jnp.where(jnp.isfinite(step), step, 0.0)
+    # t1 = 1 - (u0 - step) when mirrored, rounded once: 1 - u0 is an exact pair (TwoSum)
+    one = lax.optimization_barrier(0.0 * u0 + 1.0)    # XLA would fold (1 - u) - 1 to -u, cancelling TwoSum's error
+    one_minus = _two_sum(one, -u0)
+    t1 = jnp.where(mirror, one_minus[0] + (one_minus[1] + step), u0 - step)
+    # one value, kept: XLA may otherwise recompute t1 in two fused loops, contracting differently,
+    # and return a t1 other than the one certified
+    t1 = lax.optimization_barrier(jnp.clip(t1, 0.0, 1.0).astype(_F32))
+    host = ~fixed & (tiny | (~mirror & (t1 < SINGLE_SMALLEST_T)))
+    if not accurate:
+        return jnp.where(fixed, value, jnp.where(host, -1.0 - t1, t1))
+    half_below = 0.5 * (jnp.nextafter(t1, _f(-1.0)) - t1)     # exact: adjacent floats, a normal halving
+    half_above = 0.5 * (jnp.nextafter(t1, _f(2.0)) - t1)
+    # the t-midpoints in the frame as exact pairs: t1 + half, or (1 - t1) - half from TwoSum(1, -t1)
+    # (whose error term and the half-ulp are small multiples of ulp(t1) / 2: their difference is exact)
+    flip = _two_sum(one, -t1)
+    base = jnp.where(mirror, flip[0], t1)
+    rest = jnp.where(mirror, flip[1], 0.0)
+    sign = jnp.where(mirror, _f(-1.0), _f(1.0))
+    # the frame's residual has the sign of P - y times `sign` (tau decreases as t increases)
+    r_down = sign * _horner(_two_sum(base, rest + sign * half_below), A, B, C, D)
+    r_up = sign * _horner(_two_sum(base, rest + sign * half_above), A, B, C, D)
+    abs_c, abs_o, d = jnp.abs(C[0]), jnp.abs(other[0]), d1[0]
+    M = jnp.abs(D[0]) + base * (abs_c + base * ((3.0 * d + 2.0 * abs_c + abs_o) + base * (2.0 * d + abs_c + abs_o)))
+    # M at the midpoint instead of at base: larger by a factor below (1 + 2^-23)^3, inside the margin
+    bound = SINGLE_BOUND_RELATIVE * M * 1.0001 + SINGLE_BOUND_ABSOLUTE
+    decided = (r_down < -bound) & ((r_up > bound) | (t1 == 1.0)) & ~host
+    return jnp.where(fixed, value, jnp.where(decided, t1, -1.0 - t1))
+
+
+def pchip32_encoded(x0, x1, x2, x3, y, accurate):
+    """Inverse PCHIP of four float32 keys: t (float32), or -1 - t where the host must decide."""
+    x0, x1, x2, x3, y = (_f(v) for v in (x0, x1, x2, x3, y))
+    fixed, value = _conventions(x1, x2, y, (x0, x3))
+    n0, n1, n2, n3, ny = _normalised((x0, x1, x2, x3, y), x1, x2)
+    d1 = _two_sum(n2, -n1)
+    m1 = _tangent_ff(d1, _two_sum(n1, -n0))
+    m2 = _tangent_ff(d1, _two_sum(n3, -n2))
+    return _segment(n1, n2, ny, d1, m1, m2, fixed, value, accurate)
+
+
+def hermite32_encoded(x1, x2, m1, m2, y, accurate):
+    """Inverse of a monotone Hermite segment with float32 end values and tangents (checked by the caller)."""
+    x1, x2, m1, m2, y = (_f(v) for v in (x1, x2, m1, m2, y))
+    fixed, value = _conventions(x1, x2, y, (m1, m2))
+    fixed = fixed | ~(jnp.isfinite(m1) & jnp.isfinite(m2))
+    value = jnp.where(jnp.isfinite(m1) & jnp.isfinite(m2), value, jnp.nan).astype(_F32)
+    n1, n2, k1, k2, ny = _normalised((x1, x2, m1, m2, y), x1, x2)
+    zero = 0.0 * n1
+    return _segment(n1, n2, ny, _two_sum(n2, -n1), (k1, zero), (k2, zero), fixed, value, accurate)
+
+
+def bezier32_encoded(p1x, p2x, x, accurate=True):
+    """The CSS timing function's t (p1x, p2x, x float32 in [0, 1]): the Hermite segment
+    (0, 1, 3 p1x, 3 (1 - p2x)), tangents as float-float pairs, normalised by 1/2."""
+    p1x, p2x, x = (_f(v) for v in (p1x, p2x, x))
+    zero = 0.0 * x
+    one = lax.optimization_barrier(zero + 1.0)      # XLA would fold TwoSum(1, -p2x)
+    fixed, value = _conventions(zero, one, x, (p1x, p2x))
+    m1 = _two_prod(_f(3.0) + zero, p1x)
+    m2 = _mul_f(_two_sum(one, -p2x), _f(3.0))
+    half = _f(0.5)
+    return _segment(zero, half * one, half * x, (half * one, zero), (half * m1[0], half * m1[1]),
+                    (half * m2[0], half * m2[1]), fixed, value, accurate)
+
+
+def inverse32_encoded(x0, x1, x2, x3, y, accurate):
+    """The PCHIP inversion (:func:`pchip32_encoded`), the name the float64 kernel's front end mirrors."""
+    return pchip32_encoded(x0, x1, x2, x3, y, accurate)
+
+
+def widen_bits(a):
+    """float32 -> float64, exactly, by integer operations on the bits (on XLA's threads a float32
+    subnormal operand of a conversion reads as 0)."""
+    bits = np.asarray(a, dtype=np.float32).view(np.uint32).astype(np.uint64)
+    sign = (bits >> np.uint64(31)) << np.uint64(63)
+    exponent = (bits >> np.uint64(23)) & np.uint64(0xFF)
+    mantissa = bits & np.uint64(0x7FFFFF)
+    normal = (exponent + np.uint64(1023 - 127)) << np.uint64(52) | (mantissa << np.uint64(29))
+    special = (np.uint64(0x7FF) << np.uint64(52)) | (mantissa << np.uint64(29))
+    # a subnormal m 2^-149: shift m up to its leading bit (integer loop over the 23 positions)
+    lead = np.zeros(bits.shape, dtype=np.uint64)
+    for k in range(23):
+        lead = np.where((mantissa >> np.uint64(k)) > 0, np.uint64(k), lead)
+    sub = ((lead + np.uint64(1023 - 149)) << np.uint64(52)) | ((mantissa << (np.uint64(52) - lead))
+                                                                 & np.uint64((1 << 52) - 1))
+    out = np.where(exponent == 255, special, np.where(exponent > 0, normal, np.where(mantissa > 0, sub, 0)))
+    return (out | sign).view(np.float64)
+
+
+def _host(fix):
+    def settle(*operands):
+        """The undecided elements (encoded < 0) settled by the exact float32 root ``fix``."""
+        *args, encoded = operands
+        encoded = np.array(encoded, dtype=np.float32)
+        flat = encoded.reshape(-1)
+        idx = np.flatnonzero(flat.view(np.uint32) >> 31)      # negative: -2 <= . <= -1 (never subnormal)
+        idx = idx[flat[idx] <= -1.0]
+        if idx.size:
+            rows = [widen_bits(np.broadcast_to(np.asarray(a, dtype=np.float32), encoded.shape).reshape(-1)[idx])
+                    for a in args]
+            start = np.clip(-1.0 - widen_bits(flat[idx]), 0.0, 1.0)
+            flat[idx] = fix(*rows, start)
+        return encoded
+    return settle
+
+
+def _settled(encoded, fix, args):
+    """The kernel's result, with the host's exact float32 roots where it flagged an element."""
+    import jax
+    shape = jax.ShapeDtypeStruct(encoded.shape, _F32)
+
+    def on_host(operands):
+        return jax.pure_callback(_host(fix), shape, *operands, vmap_method="broadcast_all")
+
+    return lax.cond(jnp.any(encoded < 0), on_host, lambda operands: operands[-1], tuple(args) + (encoded,))
+
+
+def inverse32_on(x0, x1, x2, x3, y, method):
+    """The float32 inverse PCHIP traced in JAX: the kernel, then the host where it flagged an element."""
+    return _settled(pchip32_encoded(x0, x1, x2, x3, y, method == "accurate"), exact_roots.pchip_roots32,
+                    (x0, x1, x2, x3, y))
+
+
+def inverse_hermite32_on(x1, x2, m1, m2, y, method):
+    """The float32 Hermite-segment inverse traced in JAX."""
+    return _settled(hermite32_encoded(x1, x2, m1, m2, y, method == "accurate"), exact_roots.hermite_roots32,
+                    (x1, x2, m1, m2, y))
+
+
+def bezier_parameter32_on(p1x, p2x, x):
+    """The float32 CSS timing-function inverse traced in JAX."""
+    return _settled(bezier32_encoded(p1x, p2x, x), exact_roots.bezier_roots32, (p1x, p2x, x))
