@@ -7,6 +7,7 @@
 ## figures     redraw Figures 1-6 only into figures/ (a figure within its tolerance of the committed one is kept)
 ## readme      rewrite README.md's generated block from results/
 ## book-check  the book (built if out of date) loaded page by page in headless chromium
+## exhaustive  every float32 value of the committed float32 segments checked, on Dask (results/exhaustive.json; about 36 min on 2 cores)
 ## benchmark   benchmarks/run.py on this CPU and as a CPU without AVX-512 (benchmarks/results/)
 ## mutation    mutation testing of the certificate (about half an hour)
 ## lock        re-resolve requirements.lock from pyproject.toml's ranges
@@ -19,7 +20,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: help reproduce quick test verify readme figures benchmark mutation lock clean book book-check
+.PHONY: help reproduce quick test verify readme figures benchmark mutation lock clean book book-check exhaustive
 
 help:
 	@sed -n 's/^## /make /p' $(firstword $(MAKEFILE_LIST))
@@ -49,6 +50,10 @@ verify: $(STAMP)
 
 readme: $(STAMP)
 	$(BIN)/python -m pchip readme
+
+exhaustive: $(STAMP)
+	$(BIN)/python -m pchip exhaustive --out results
+	$(BIN)/python -m pchip render
 
 # Re-resolve the lock file from pyproject.toml's ranges in a fresh environment.
 lock:

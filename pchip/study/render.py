@@ -114,7 +114,7 @@ STEPS = (
     Step("error-split figures", ("results/error_split.json", "results/error_split.npz"),
          _both("study_ulp_histogram") + _both("study_error_vs_conditioning"), _split_figures),
     Step("solvers figure", ("results/solvers_in_use.json",), _both("study_solvers"), _solvers_figure),
-    Step("report", _JSON, ("results/REPORT.md", "results/machine.md"), render_text),
+    Step("report", _JSON + ("results/exhaustive.json",), ("results/REPORT.md", "results/machine.md"), render_text),
 )
 
 

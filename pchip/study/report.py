@@ -542,7 +542,70 @@ def render(results, verdict, figures_dir, results_dir):
         _zoom_section(results["fig4_base"], verdict["fig4_base"]),
         "## 7. The figures\n\n| | |\n|---|---|\n" + figs,
         _solvers_section(results["solvers_in_use"], solvers, rel),
+        _exhaustive_section(results.get("exhaustive")),
     ]) + "\n"
+
+
+def _exhaustive_section(ex):
+    """Section 9: the float32 inverse and its exhaustive check (results/exhaustive.json, where present)."""
+    head = "## 9. float32: the correctly rounded inverse, checked on every float32 value"
+    if ex is None:
+        return (head + "\n\nThe exhaustive check's result is not in this folder: `python -m pchip exhaustive "
+                "--out results` (`make exhaustive`) writes `results/exhaustive.json`; `reproduce` does not run it.")
+    families = {}
+    for family, count in zip(ex["segment_families"], ex["values_per_segment"]):
+        n, v = families.get(family, (0, 0))
+        families[family] = (n + 1, v + count)
+    rows = [[family, str(n), f"{v:,}"] for family, (n, v) in families.items()]
+    limit = ex["values_per_segment_limit"]
+    scope = "every float32 y strictly between x1 and x2" if limit is None else f"the first {limit:,} values from x1"
+    return "\n\n".join([
+        head,
+        "`pchip.inverse` keeps float32 inputs float32: `accurate` returns the float32 nearest the exact root "
+        "of the float32 keys (the same exact PCHIP, tangents computed exactly from the keys), and `pchip.jax` "
+        "returns the same bits in JAX's default mode with no float64 operation in its kernel. "
+        f"`python -m pchip exhaustive` checked {scope} of {ex['segments']} committed float32 segments "
+        "(`pchip/study/data/exhaustive_segments.json`), each answer against an exact decision: the sign of "
+        "the exact residual at the two float32 midpoints around it, read by a double-precision filter with a "
+        "rigorous bound and, where it cannot decide, by `fractions`.",
+        _table(["family", "segments", "values"], rows),
+        _table(["", "count"], [
+            ["values checked", f"{ex['values']:,}"],
+            ["`accurate` not the nearest float32", str(ex["not_correctly_rounded"])],
+            ["`fast`: largest distance to the nearest float32 (float32 ulps)", str(ex["fast_max_ulps"])],
+            ["`fast` not the nearest float32", f"{ex['fast_not_correctly_rounded']:,}"],
+            ["the float64 root rounded to float32 is not the nearest float32 (double rounding)",
+             f"{ex['double_rounding_ties']:,}"],
+            ["decided by `fractions` where the filter could not", f"{ex['undecided_by_filter']:,}"],
+            ["filter decisions cross-checked against `fractions`", f"{ex['cross_checked']:,}"],
+            ["of those, disagreements", str(ex["cross_check_disagreements"])],
+        ]),
+        "Why the float32 root of float32 keys is not the float32 rounding of the float64 root: the float64 "
+        "root RN64(t*) is rounded a second time, and where it lands exactly on a midpoint between two float32 "
+        "numbers, ties-to-even may pick the wrong one (RN64 is monotone, so this is the only case). The "
+        "library decides those ties by the exact sign on the float32 grid (`pchip._core.binary32`); the "
+        "count above is how often the plain rounding would have been wrong. The case found is committed in "
+        "`tests/test_float32.py`. The run's engine and throughput are in [machine.md](machine.md).",
+    ])
+
+
+def _exhaustive_machine_section(ex):
+    if ex is None:
+        return "## The exhaustive float32 check\n\nNot run in this folder (`make exhaustive`)."
+    per_worker = ex["cases_per_second_per_worker"]
+    return "\n\n".join([
+        "## The exhaustive float32 check",
+        _table(["", "this machine"], [
+            ["engine", ex["engine"]],
+            ["values", f"{ex['values']:,}"],
+            ["wall time of the run (s)", f"{ex['wall_seconds_this_run']:,}"],
+            ["values per second, the whole run", f"{ex['cases_per_second']:,}" if ex["cases_per_second"] else "--"],
+            ["values per second per worker (shard times)", f"{per_worker:,}" if per_worker else "--"],
+        ]),
+        "A cluster of N such workers would take the run's worker time divided by N "
+        f"({ex['worker_seconds']:,} s / N, a projection from the measured shard throughput; "
+        f"{ex['shards']} shards of {ex['shard_values']:,} values are the unit of parallelism).",
+    ])
 
 
 def _platform_table(p):
@@ -590,6 +653,7 @@ def render_machine(results, verdict):
         "NumPy's own float32 code, both chosen per platform.",
         _timing_section(times, verdict["timing"]),
         _solvers_machine_section(results["solvers_in_use_machine"], verdict["solvers_in_use"]),
+        _exhaustive_machine_section(results.get("exhaustive")),
     ]) + "\n"
 
 

@@ -41,15 +41,26 @@ def _compute_step(module):
 
 #: The computing steps, one per artefact, in the order a run takes them.
 COMPUTE_STEPS = tuple(_compute_step(m) for m in artefacts.ARTEFACTS.values())
-#: Every step of a full run: compute, then render.
-STEPS = COMPUTE_STEPS + render.STEPS
+def _campaign(scale, stage, progress):
+    from . import exhaustive
+    exhaustive.run(paths.results(stage), progress=progress)
+    return [paths.results(stage) / "exhaustive.json"]
+
+
+#: The campaigns: declared steps that ``reproduce`` does not run (``make exhaustive`` does; the
+#: result is kept between runs and rendered where it is present).
+CAMPAIGN_STEPS = (render.Step("exhaustive", ("pchip/study/data/exhaustive_segments.json",),
+                              ("results/exhaustive.json",), _campaign),)
+#: Every step of a full run: compute, then render (and the campaigns, run on their own).
+STEPS = COMPUTE_STEPS + CAMPAIGN_STEPS + render.STEPS
 
 
 def steps_table():
     """The steps as text: name, inputs, outputs (``python -m pchip reproduce --list``)."""
     lines = []
     for step in STEPS:
-        kind = "compute" if step in COMPUTE_STEPS else "render"
+        kind = ("compute" if step in COMPUTE_STEPS else
+                "campaign: `python -m pchip exhaustive`, not run by reproduce" if step in CAMPAIGN_STEPS else "render")
         lines.append(f"{step.name} ({kind})")
         lines.append("  reads:  " + (", ".join(step.inputs) or "the library and the seed"))
         lines.append("  writes: " + ", ".join(step.outputs))

@@ -8,6 +8,7 @@ Any difference or missing file makes the check fail.
 """
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 from . import artefacts, compare, paths, report, reproduce, verdicts
@@ -59,6 +60,11 @@ def check(committed=None, fresh=None, regenerate=True, progress=True):
     committed = Path(paths.DEFAULT_OUT if committed is None else committed)
     fresh = Path(paths.VERIFY_OUT if fresh is None else fresh)
     if regenerate:
+        # the exhaustive campaign is not rerun (make exhaustive): its committed result is an input
+        kept = paths.results(committed) / artefacts.EXHAUSTIVE_FILE
+        if kept.is_file():
+            paths.results(fresh).mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(kept, paths.results(fresh) / artefacts.EXHAUSTIVE_FILE)
         reproduce.run("full", fresh, progress=progress)
     names = sorted(_files(committed) | _files(fresh))
     if not names:

@@ -25,7 +25,8 @@ from . import error_split, fig4_base, hypotheses, machine, robustness, root_sele
 from ..scales import SCALES
 from ._store import load, load_arrays
 
-__all__ = ["ARTEFACTS", "artefact", "load", "load_arrays", "load_all", "MACHINE_FILES"]
+__all__ = ["ARTEFACTS", "artefact", "load", "load_arrays", "load_all", "load_exhaustive", "EXHAUSTIVE_FILE",
+           "MACHINE_FILES"]
 
 #: Every artefact module by name, in the order ``reproduce`` computes them.
 ARTEFACTS = {m.NAME: m for m in (root_selection, robustness, hypotheses, error_split, fig4_base, solvers_in_use,
@@ -43,6 +44,24 @@ def artefact(name):
     return ARTEFACTS[name]
 
 
+#: The exhaustive float32 check's result (``python -m pchip exhaustive``, ``make exhaustive``): not
+#: computed by ``reproduce`` (half an hour here), rendered into REPORT where it is present.
+EXHAUSTIVE_FILE = "exhaustive.json"
+
+
+def load_exhaustive(results_dir):
+    """The stored exhaustive.json of ``results_dir``, or None where there is none."""
+    import json
+    from pathlib import Path
+    path = Path(results_dir) / EXHAUSTIVE_FILE
+    if not path.is_file():
+        return None
+    try:
+        return json.loads(path.read_text())
+    except ValueError:
+        raise ValueError(f"{path} is not the JSON of `python -m pchip exhaustive`: rerun it") from None
+
+
 def load_all(results_dir):
     """{name: stored data} of every JSON artefact in ``results_dir`` (the machine's solver rows
     under ``solvers_in_use_machine``), and ``"scale"`` and ``"seed"`` of the run."""
@@ -55,6 +74,7 @@ def load_all(results_dir):
         raise ValueError(f"{results_dir} mixes the results of runs at different scales or seeds: "
                          f"{sorted(scales, key=str)}; rerun `python -m pchip reproduce`")
     out["scale"], out["seed"] = scales.pop()
+    out["exhaustive"] = load_exhaustive(results_dir)
     if out["scale"] not in SCALES:
         raise ValueError(f"{results_dir} holds results of an unknown scale {out['scale']!r} "
                          f"(a run is {' or '.join(SCALES)}): rerun `python -m pchip reproduce`")
