@@ -51,8 +51,10 @@ verify: $(STAMP)
 readme: $(STAMP)
 	$(BIN)/python -m pchip readme
 
+# Shards are kept in build/exhaustive (an interrupted run resumes there); the result goes to results/.
 exhaustive: $(STAMP)
-	$(BIN)/python -m pchip exhaustive --out results
+	$(BIN)/python -m pchip exhaustive --out build/exhaustive
+	cp build/exhaustive/exhaustive.json results/exhaustive.json
 	$(BIN)/python -m pchip render
 
 # Re-resolve the lock file from pyproject.toml's ranges in a fresh environment.

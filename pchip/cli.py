@@ -245,7 +245,7 @@ def _exhaustive(args):
 #: The artefacts ``reproduce --only`` takes (pchip.study.artefacts.ARTEFACTS, listed here so that
 #: --help needs no study import).
 _ARTEFACTS = ("root_selection", "robustness", "hypotheses", "error_split", "fig4_base", "solvers_in_use",
-              "machine", "timing")
+              "float32_solvers", "machine", "timing")
 
 
 def _artefact_name(text):

@@ -42,9 +42,14 @@ def _compute_step(module):
 #: The computing steps, one per artefact, in the order a run takes them.
 COMPUTE_STEPS = tuple(_compute_step(m) for m in artefacts.ARTEFACTS.values())
 def _campaign(scale, stage, progress):
+    """``make exhaustive``: shards kept in OUT/build/exhaustive, the result copied to OUT/results."""
+    import shutil
     from . import exhaustive
-    exhaustive.run(paths.results(stage), progress=progress)
-    return [paths.results(stage) / "exhaustive.json"]
+    work = Path(stage) / "build" / "exhaustive"
+    exhaustive.run(work, progress=progress)
+    target = paths.results(stage) / "exhaustive.json"
+    shutil.copyfile(work / "exhaustive.json", target)
+    return [target]
 
 
 #: The campaigns: declared steps that ``reproduce`` does not run (``make exhaustive`` does; the
@@ -111,6 +116,10 @@ def run(scale="full", out=None, progress=True, only=None):
         if only is not None:                            # the other artefacts as they are
             for name in _others(only):
                 shutil.copy2(out / name, stage / name)
+        for step in CAMPAIGN_STEPS:                     # a campaign's result (not rerun here) is kept as it is
+            for name in step.outputs:
+                if (out / name).is_file():
+                    shutil.copy2(out / name, stage / name)
         items = computing
         if progress:
             from tqdm.auto import tqdm

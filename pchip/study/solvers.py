@@ -255,3 +255,71 @@ def timings(n, seed):
             out[name] = {"ns": 1e9 * median_seconds(lambda: [f(*a) for a in args], 3) / len(args),
                          "how": "per call, Python"}
     return {"cases": int(y.size), "solvers": out}
+
+
+#: The float32 rows (REPORT section 8): solvers that compute in float32, on the study's cases
+#: rounded to float32, against the float32 nearest the exact root of those float32 inputs.
+FLOAT32_SOLVERS = (
+    "accurate (this project, NumPy float32)",
+    "fast (this project, NumPy float32)",
+    "accurate (this project, JAX float32)",
+    "Blender solve_cubic, float",
+)
+
+
+def _float32_answers(r32):
+    """Each float32 solver's t (float64 holding the float32; NaN for no root) on float32 rows (5, n)."""
+    import pchip.jax as pj
+    out = {}
+    for method in ("accurate", "fast"):
+        out[f"{method} (this project, NumPy float32)"] = inv.inverse(*r32, method=method)
+    # JAX's fast is left out: XLA's multiply-adds make its last bit the CPU's (tests/test_jax32.py: within 2 ulps)
+    out["accurate (this project, JAX float32)"] = np.asarray(pj.inverse(*r32))
+    blender = _on_hermite(ports.solver("Blender solve_cubic, float"))
+    keys = r32.astype(np.float64)
+    t = []
+    for x0, x1, x2, x3, y in keys.T.tolist():
+        m1, m2 = rounded_tangents(x0, x1, x2, x3)
+        v = _answer(blender, (x1, x2, m1, m2, y))
+        t.append(np.nan if v is None else v)
+    out["Blender solve_cubic, float"] = np.array(t)
+    return {name: np.asarray(v, dtype=np.float64) for name, v in out.items()}
+
+
+def float32_statistics(t, exact32):
+    """One float32 row: errors in float32 ulps of the correctly rounded float32 root, shares, failures."""
+    t = np.asarray(t, dtype=np.float64)
+    nan = np.isnan(t)
+    outside = ~nan & ((t < 0) | (t > 1))
+    ok = ~nan & ~outside
+    n = max(t.size, 1)
+    with np.errstate(all="ignore"):
+        # an answer not a float32 (a double from a float32 solver never is) counts at its float32 rounding
+        mine = t[ok].astype(np.float32).view(np.int32).astype(np.int64)
+    errors = np.abs(mine - exact32[ok].view(np.int32).astype(np.int64)).astype(float)
+    return {
+        "cases": int(t.size),
+        "median_ulps": float(np.quantile(errors, 0.5, method="inverted_cdf")) if errors.size else None,
+        "max_ulps": float(errors.max()) if errors.size else None,
+        "correctly_rounded_pct": 100.0 * float(np.sum(errors == 0)) / n,
+        "within_1_ulp_pct": 100.0 * float(np.sum(errors <= 1)) / n,
+        "failures_pct": 100.0 * float(nan.sum() + outside.sum()) / n,
+    }
+
+
+def float32_study(n, seed):
+    """{"cases_per_set", "rows": {set: {solver: row}}}: the study's cases rounded to float32 (those
+    that keep x1 != x2 and finite keys), each float32 solver against the exact float32-input root
+    (:mod:`pchip.exact_roots` on the float32 grid)."""
+    rows_out, kept = {}, {}
+    for name, rows in cases(n, seed).items():
+        with np.errstate(all="ignore"):
+            r32 = rows.astype(np.float32)
+        keep = np.all(np.isfinite(r32), axis=0) & (r32[1] != r32[2])
+        r32 = r32[:, keep]
+        kept[name] = int(keep.sum())
+        wide = r32.astype(np.float64)
+        exact32 = exact_roots.pchip_roots32(*wide, np.full(wide.shape[1], 0.5))
+        answers = _float32_answers(r32)
+        rows_out[name] = {s: float32_statistics(answers[s], exact32) for s in FLOAT32_SOLVERS}
+    return {"cases_per_set": kept, "rows": rows_out}

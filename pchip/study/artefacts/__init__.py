@@ -15,13 +15,15 @@ hypotheses      portable: the counts under each float64 hypothesis
 error_split     portable: eps split into forward rounding and solver error (+ .npz arrays)
 fig4_base       portable: the readings of Fig. 4's base
 solvers_in_use  portable: the solvers browsers and Blender use (+ the machine's LAPACK rows)
+float32_solvers portable: the float32 solvers (this project's, Blender's float solve_cubic) in float32 ulps
 machine         this machine: its libm, x87 and float32 rows
 timing          this machine: the compiled listing, JAX and NumPy timings
 _store          how an artefact is stored and loaded (JSON record, deterministic NPZ)
 """
 from __future__ import annotations
 
-from . import error_split, fig4_base, hypotheses, machine, robustness, root_selection, solvers_in_use, timing
+from . import (error_split, fig4_base, float32_solvers, hypotheses, machine, robustness, root_selection, solvers_in_use,
+               timing)
 from ..scales import SCALES
 from ._store import load, load_arrays
 
@@ -30,7 +32,7 @@ __all__ = ["ARTEFACTS", "artefact", "load", "load_arrays", "load_all", "load_exh
 
 #: Every artefact module by name, in the order ``reproduce`` computes them.
 ARTEFACTS = {m.NAME: m for m in (root_selection, robustness, hypotheses, error_split, fig4_base, solvers_in_use,
-                                 machine, timing)}
+                                 float32_solvers, machine, timing)}
 
 #: The stored files that measure the machine (listed by ``verify``, not compared).
 MACHINE_FILES = tuple(f"results/{name}" for m in ARTEFACTS.values() if not m.PORTABLE for name in m.OUTPUTS) \
