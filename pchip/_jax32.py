@@ -40,6 +40,7 @@ import numpy as np
 from jax import lax
 
 from . import exact_roots
+from ._core import compiled
 from ._core.candidates import halley, quadratic_start
 from ._core.certificate import SINGLE_BOUND_ABSOLUTE, SINGLE_BOUND_RELATIVE, SINGLE_SMALLEST_T
 
@@ -71,6 +72,28 @@ def _pow2(k):
     return lax.bitcast_convert_type((k + 127) << 23, _F32)
 
 
+_MAGIC32 = 0x7EF311C3
+
+
+def _reciprocal(x):
+    """1 / x in float32 from integer and multiply-add operations only, within an ulp or two (as
+    :mod:`pchip.fusible` for float64: XLA will not duplicate a division into several consumers,
+    so each quotient would end a fused loop).  Used where a quotient need not be correctly rounded:
+    the candidate, the Newton-Halley step, the tangents' first guess and correction."""
+    a = jnp.abs(x)
+    scale = jnp.where(a < 2.0 ** -100, _f(2.0 ** 64), jnp.where(a > 2.0 ** 100, _f(2.0 ** -64), _f(1.0)))
+    a = a * scale
+    r = lax.bitcast_convert_type(jnp.int32(_MAGIC32) - lax.bitcast_convert_type(a, jnp.int32), _F32)
+    for _ in range(2):
+        e = 1.0 - a * r
+        r = r + r * (e + e * e)
+    r = r + r * (1.0 - a * r)
+    r = r * scale
+    r = jnp.where(a == 0, _f(jnp.inf), jnp.where(jnp.isinf(a), _f(0.0), r))
+    r = jnp.where(jnp.isnan(x), x, r)
+    return jnp.where(jnp.signbit(x), -r, r)
+
+
 class _Backend32:
     """The few primitives the shared candidate functions need, in float32 JAX."""
 
@@ -85,7 +108,7 @@ class _Backend32:
 
     @staticmethod
     def divide(a, b):
-        return a * (1.0 / b)
+        return a * _reciprocal(b)
 
     @staticmethod
     def some(mask):
@@ -164,12 +187,13 @@ def _tangent_ff(seg, other):
     far = other[0] > cap
     o = (jnp.where(far, cap, other[0]), jnp.where(far, 0.0, other[1]))
     S = _add(o, seg)
-    m = 2.0 * g0 * (o[0] / S[0])
+    inv_S = _reciprocal(S[0])
+    m = 2.0 * g0 * (o[0] * inv_S)
     # m S = 2 o g exactly up to the correction (2 o g - m S) / S
     og = _mul(o, seg)
     mS = _mul_f(S, m)
     numerator = (2.0 * og[0] - mS[0]) + (2.0 * og[1] - mS[1])
-    hi, lo = _quick(m, numerator / S[0])
+    hi, lo = _quick(m, numerator * inv_S)
     positive = o[0] > 0
     return jnp.where(positive, hi, 0.0), jnp.where(positive, lo, 0.0)
 
@@ -239,7 +263,7 @@ def _segment(n1, n2, ny, d1, m1, m2, fixed, value, accurate):
     t is reached only at the end (t1 = 1 - tau1, exact or the final rounding) and the midpoints
     around t1 are exact pairs in either frame.
     """
-    inv_d1 = 1.0 / d1[0]
+    inv_d1 = _reciprocal(d1[0])
     alpha, beta = m1[0] * inv_d1, m2[0] * inv_d1
     lower = _two_sum(n1, -ny)                      # x1 - y
     upper = _two_sum(n2, -ny)                      # x2 - y, from the keys: no cancellation near x2
@@ -260,7 +284,7 @@ def _segment(n1, n2, ny, d1, m1, m2, fixed, value, accurate):
     r0 = _horner((u0, 0.0 * u0), A, B, C, D)
     dp = C[0] + u0 * (2.0 * B[0] + 3.0 * A[0] * u0)
     dpp = 2.0 * B[0] + 6.0 * A[0] * u0
-    step = 2.0 * r0 * dp / (2.0 * dp * dp - r0 * dpp)
+    step = 2.0 * r0 * dp * _reciprocal(2.0 * dp * dp - r0 * dpp)
     step = jnp.where(jnp.isfinite(step), step, 0.0)
     # t1 = 1 - (u0 - step) when mirrored, rounded once: 1 - u0 is an exact pair (TwoSum)
     one = lax.optimization_barrier(0.0 * u0 + 1.0)    # XLA would fold (1 - u) - 1 to -u, cancelling TwoSum's error
@@ -351,9 +375,13 @@ def widen_bits(a):
     return (out | sign).view(np.float64)
 
 
-def _host(fix):
+def _host(fix, problem):
     def settle(*operands):
-        """The undecided elements (encoded < 0) settled by the exact float32 root ``fix``."""
+        """The undecided elements (encoded < 0) settled on the host: the float64 certified root of the
+        widened inputs (:mod:`pchip._core.compiled`'s ``problem``, sound under the flush to zero of
+        XLA's threads) rounded to float32 where that is exact to do here (a normal float32 result, not
+        at a tie), else the exact float32 root ``fix`` (:mod:`pchip.exact_roots`, from the bits)."""
+        from ._core.binary32 import ties
         *args, encoded = operands
         encoded = np.array(encoded, dtype=np.float32)
         flat = encoded.reshape(-1)
@@ -362,19 +390,25 @@ def _host(fix):
         if idx.size:
             rows = [widen_bits(np.broadcast_to(np.asarray(a, dtype=np.float32), encoded.shape).reshape(-1)[idx])
                     for a in args]
-            start = np.clip(-1.0 - widen_bits(flat[idx]), 0.0, 1.0)
-            flat[idx] = fix(*rows, start)
+            t64 = problem.run(rows, True)
+            plain = (t64 >= 2.0 ** -125) & ~ties(t64)
+            t32 = t64.astype(np.float32)
+            hard = np.flatnonzero(~plain)
+            if hard.size:
+                start = np.clip(-1.0 - widen_bits(flat[idx[hard]]), 0.0, 1.0)
+                t32[hard] = fix(*(r[hard] for r in rows), start)
+            flat[idx] = t32
         return encoded
     return settle
 
 
-def _settled(encoded, fix, args):
-    """The kernel's result, with the host's exact float32 roots where it flagged an element."""
+def _settled(encoded, fix, problem, args):
+    """The kernel's result, with the host's correctly rounded float32 roots where it flagged an element."""
     import jax
     shape = jax.ShapeDtypeStruct(encoded.shape, _F32)
 
     def on_host(operands):
-        return jax.pure_callback(_host(fix), shape, *operands, vmap_method="broadcast_all")
+        return jax.pure_callback(_host(fix, problem), shape, *operands, vmap_method="broadcast_all")
 
     return lax.cond(jnp.any(encoded < 0), on_host, lambda operands: operands[-1], tuple(args) + (encoded,))
 
@@ -382,15 +416,15 @@ def _settled(encoded, fix, args):
 def inverse32_on(x0, x1, x2, x3, y, method):
     """The float32 inverse PCHIP traced in JAX: the kernel, then the host where it flagged an element."""
     return _settled(pchip32_encoded(x0, x1, x2, x3, y, method == "accurate"), exact_roots.pchip_roots32,
-                    (x0, x1, x2, x3, y))
+                    compiled.PCHIP, (x0, x1, x2, x3, y))
 
 
 def inverse_hermite32_on(x1, x2, m1, m2, y, method):
     """The float32 Hermite-segment inverse traced in JAX."""
     return _settled(hermite32_encoded(x1, x2, m1, m2, y, method == "accurate"), exact_roots.hermite_roots32,
-                    (x1, x2, m1, m2, y))
+                    compiled.HERMITE, (x1, x2, m1, m2, y))
 
 
 def bezier_parameter32_on(p1x, p2x, x):
     """The float32 CSS timing-function inverse traced in JAX."""
-    return _settled(bezier32_encoded(p1x, p2x, x), exact_roots.bezier_roots32, (p1x, p2x, x))
+    return _settled(bezier32_encoded(p1x, p2x, x), exact_roots.bezier_roots32, compiled.BEZIER, (p1x, p2x, x))
