@@ -53,7 +53,7 @@ _CAP = np.float32(2.0 ** 48)
 _TINY_TARGET = np.float32(2.0 ** -100)
 #: A Halley step this small relative to t counts as converged (16 float32 ulps).
 _CONVERGED = 2.0 ** -20
-_ITERATIONS = 4
+_ITERATIONS = 3
 _F32 = jnp.float32
 
 
