@@ -564,15 +564,19 @@ def bezier_parameter_unjitted(p1x, p2x, x):
     return BACKEND.host_fix(encoded, _exact_roots.bezier_roots, (p1x, p2x, x))
 
 
-@bezier_parameter_unjitted.defjvp
-def _bezier_parameter_jvp(primals, tangents):
-    p1x, p2x, x = primals
-    t = bezier_parameter_unjitted(p1x, p2x, x)
+def _bezier_dt(p1x, p2x, t, tangents):
+    """dt = (dx - dx/dp1x dp1x - dx/dp2x dp2x) / x'(t), 0 where x'(t) = 0 (either precision)."""
     dp1x, dp2x, dx = tangents
     _, dcurve = jax.jvp(lambda a, b: bezier_x(a, b, t), (p1x, p2x), (dp1x, dp2x))
     slope = bezier_slope(p1x, p2x, t)
     safe = jnp.where(slope > 0, slope, 1.0)
-    return t, jnp.where(slope > 0, (dx - dcurve) / safe, 0.0)
+    return jnp.where(slope > 0, (dx - dcurve) / safe, 0.0)
+
+
+@bezier_parameter_unjitted.defjvp
+def _bezier_parameter_jvp(primals, tangents):
+    t = bezier_parameter_unjitted(*primals)
+    return t, _bezier_dt(primals[0], primals[1], t, tangents)
 
 
 @_jit_outermost(())
@@ -634,13 +638,8 @@ def bezier_parameter32_unjitted(p1x, p2x, x):
 
 @bezier_parameter32_unjitted.defjvp
 def _bezier_parameter32_jvp(primals, tangents):
-    p1x, p2x, x = primals
-    t = bezier_parameter32_unjitted(p1x, p2x, x)
-    dp1x, dp2x, dx = tangents
-    _, dcurve = jax.jvp(lambda a, b: bezier_x(a, b, t), (p1x, p2x), (dp1x, dp2x))
-    slope = bezier_slope(p1x, p2x, t)
-    safe = jnp.where(slope > 0, slope, 1.0)
-    return t, jnp.where(slope > 0, (dx - dcurve) / safe, 0.0)
+    t = bezier_parameter32_unjitted(*primals)
+    return t, _bezier_dt(primals[0], primals[1], t, tangents)
 
 
 @_jit_outermost(())

@@ -95,10 +95,13 @@ def test_jax_derivatives_are_the_implicit_ones():
     assert float(dt_dp1x) == pytest.approx(-3 * (1 - t) ** 2 * t / slope, rel=1e-12)
 
 
-def test_jax_needs_64_bit_mode():
+def test_jax_default_mode_computes_in_float32_and_refuses_float64_arrays():
     with jax.enable_x64(False):
-        with pytest.raises(RuntimeError, match="enable_x64"):
-            pj.bezier_parameter(0.3, 0.6, 0.4)
+        t = pj.bezier_parameter(0.3, 0.6, 0.4)
+        assert t.dtype == np.float32
+        assert t == CubicBezier(np.float32(0.3), np.float32(0), np.float32(0.6), np.float32(1)).parameter(np.float32(0.4))
+        with pytest.raises(RuntimeError, match="x is float64.*enable_x64"):
+            pj.bezier_parameter(0.3, 0.6, np.array([0.4]))
 
 
 def test_calling_gives_the_eased_output():
