@@ -334,7 +334,15 @@ def hermite32_encoded(x1, x2, m1, m2, y, accurate):
     value = jnp.where(jnp.isfinite(m1) & jnp.isfinite(m2), value, jnp.nan).astype(_F32)
     n1, n2, k1, k2, ny = _normalised((x1, x2, m1, m2, y), x1, x2)
     zero = 0.0 * n1
-    return _segment(n1, n2, ny, _two_sum(n2, -n1), (k1, zero), (k2, zero), fixed, value, accurate)
+    d1 = _two_sum(n2, -n1)
+    certified = _segment(n1, n2, ny, d1, (k1, zero), (k2, zero), fixed, value, True)
+    if accurate:
+        return certified
+    # A tangent ratio above 2 (knots give up to 3): the cubic can degenerate towards t^3 at an end,
+    # where Halley's start is poor and its convergence linear; there fast is the certified answer,
+    # as in the float64 kernel (pchip._core.inversions.hermite_encoded).
+    steep = (jnp.abs(k1) > 2.0 * d1[0]) | (jnp.abs(k2) > 2.0 * d1[0])
+    return jnp.where(steep, certified, _segment(n1, n2, ny, d1, (k1, zero), (k2, zero), fixed, value, False))
 
 
 def bezier32_encoded(p1x, p2x, x, accurate=True):

@@ -198,7 +198,8 @@ def real_array(name, value):
     if kind in _REAL_KINDS:
         if kind == "f" and array.dtype.itemsize > 8:
             return _exact_float64(name, array)
-        return array.astype(np.float64)
+        with np.errstate(invalid="ignore"):         # a signalling NaN widens to a quiet one
+            return array.astype(np.float64)
     if kind == "O":
         out = np.empty(array.shape)
         for index, v in np.ndenumerate(array):

@@ -195,3 +195,12 @@ def test_the_double_rounding_case_of_the_exhaustive_check():
     exact = oracle.expected32(*(float(k) for k in keys), float(y))
     assert np.float32(t64) != exact
     assert pchip.inverse(*keys, y) == exact
+
+
+def test_a_signalling_nan_gives_nan_without_a_warning():
+    import warnings
+    snan = np.array([0x7F800001], np.uint32).view(F32)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert np.isnan(pchip.inverse(F32(0), F32(1), F32(3), F32(4), snan)[0])
+        assert np.isnan(pchip.inverse_hermite(F32(0), F32(1), F32(1), F32(1), snan)[0])

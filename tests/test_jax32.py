@@ -153,3 +153,16 @@ def test_the_host_reads_float32_from_the_bits():
     args = [np.array([a], F32) for a in (-1.0, 0.0, 1.0, 2.0, 7e-45)]
     assert np.array_equal(np.asarray(pj.inverse(*args)), pchip.inverse(*args))
     assert np.asarray(pj.inverse(*args))[0] > 0
+
+
+def test_hermite_fast_with_steep_tangents_is_within_2_ulps():
+    # tangent ratios near 3 (knots): the cubic degenerates towards t^3 at an end, where the float32
+    # iteration converges linearly; fast takes the certified answer there (a reviewer's case: 147,176 ulps)
+    assert pj.inverse_hermite(F32(0), F32(1), F32(3), F32(2.9), F32(0.51), method="fast") == \
+        pchip.inverse_hermite(F32(0), F32(1), F32(3), F32(2.9), F32(0.51))
+    rng = np.random.default_rng(35)
+    n = 20000
+    m1, m2 = (rng.uniform(2.0, 3.0, n).astype(F32) for _ in range(2))
+    x1, x2, y = np.zeros(n, F32), np.ones(n, F32), rng.random(n).astype(F32)
+    fast = np.asarray(pj.inverse_hermite(x1, x2, m1, m2, y, method="fast"))
+    assert _ulps(fast, pchip.inverse_hermite(x1, x2, m1, m2, y)).max() <= 2

@@ -297,7 +297,6 @@ def run(out, n_segments=None, values_per_segment=None, scheduler=None, workers=N
     """
     out = Path(out)
     folder = out / "exhaustive_shards"
-    folder.mkdir(parents=True, exist_ok=True)
     listed = segments()
     if n_segments is not None and n_segments > len(listed):
         raise ValueError(f"--segments {n_segments}: there are {len(listed)} committed segments")
@@ -308,6 +307,7 @@ def run(out, n_segments=None, values_per_segment=None, scheduler=None, workers=N
     engine = None
     if todo:
         client, cluster, engine = _client(scheduler, workers)
+        folder.mkdir(parents=True, exist_ok=True)        # once a cluster is there to fill it
         try:
             from dask.distributed import as_completed
             from tqdm import tqdm
