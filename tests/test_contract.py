@@ -345,6 +345,11 @@ def test_jax_contract_cell(entry, kind):
         _check_refusal(outcome, name, lambda: call(value))
         return
     result = np.asarray(call(value))
+    if outcome in ("scalar32", "array32") and entry != "Spline.inverse(jax)":
+        # float32 beside Python floats promotes to float32, as in NumPy: the float32 kernel
+        assert result.dtype == np.float32 and result.shape == np.shape(_as_floats(value))
+        assert np.array_equal(result, np.asarray(call(_as_floats(value))).astype(np.float32))
+        return
     assert result.dtype == np.float64 and result.shape == np.shape(_as_floats(value))
     assert np.array_equal(result, np.asarray(call(_as_floats(value))))
 
