@@ -367,7 +367,8 @@ class Spline:
                 out = np.where(held, 0.0, out)
         out = self._shaped(np.where(nan, np.nan, out), u.ndim)
         if single:
-            out = out.astype(np.float32)
+            with np.errstate(over="ignore"):          # a continued end cubic beyond float32: inf, as IEEE rounds
+                out = out.astype(np.float32)
             return out if out.ndim else out[()]
         return out if out.ndim else float(out)
 
