@@ -311,14 +311,24 @@ def inverse_unjitted(x0, x1, x2, x3, y, method):
 
 @inverse_unjitted.defjvp
 def _inverse_jvp(method, primals, tangents):
+    t = inverse_unjitted(*primals, method)
+    return t, _pchip_dt(primals, tangents, t)
+
+
+def _pchip_dt(primals, tangents, t, less=None):
+    """The implicit derivative of the PCHIP inverse at t, in either precision (``less``: see :func:`_implicit_dt`)."""
     x0, x1, x2, x3, y = primals
-    dx0, dx1, dx2, dx3, dy = tangents
-    t = inverse_unjitted(x0, x1, x2, x3, y, method)
-    value = functools.partial(pchip_value, t=t)
-    _, dP = jax.jvp(value, (x0, x1, x2, x3), (dx0, dx1, dx2, dx3))
+    _, dP = jax.jvp(functools.partial(pchip_value, t=t), (x0, x1, x2, x3), tuple(tangents[:4]))
     m1 = _tangent(x1 - x0, x2 - x1)
     m2 = _tangent(x2 - x1, x3 - x2)
-    return t, _implicit_dt(x1, x2, m1, m2, y, t, dy, dP)
+    return _implicit_dt(x1, x2, m1, m2, y, t, tangents[4], dP, less=less)
+
+
+def _hermite_dt(primals, tangents, t, less=None):
+    """The implicit derivative of the Hermite-segment inverse at t, in either precision."""
+    x1, x2, m1, m2, y = primals
+    _, dP = jax.jvp(functools.partial(hermite, t=t), (x1, x2, m1, m2), tuple(tangents[:4]))
+    return _implicit_dt(x1, x2, m1, m2, y, t, tangents[4], dP, less=less)
 
 
 def _implicit_dt(x1, x2, m1, m2, y, t, dy, dP, less=None):
@@ -422,12 +432,8 @@ def inverse32_unjitted(x0, x1, x2, x3, y, method):
 
 @inverse32_unjitted.defjvp
 def _inverse32_jvp(method, primals, tangents):
-    x0, x1, x2, x3, y = primals
-    t = inverse32_unjitted(x0, x1, x2, x3, y, method)
-    _, dP = jax.jvp(functools.partial(pchip_value, t=t), (x0, x1, x2, x3), tuple(tangents[:4]))
-    m1 = _tangent(x1 - x0, x2 - x1)
-    m2 = _tangent(x2 - x1, x3 - x2)
-    return t, _implicit_dt(x1, x2, m1, m2, y, t, tangents[4], dP, less=_less32)
+    t = inverse32_unjitted(*primals, method)
+    return t, _pchip_dt(primals, tangents, t, less=_less32)
 
 
 @_jit_outermost("method")
@@ -443,10 +449,8 @@ def inverse_hermite32_unjitted(x1, x2, m1, m2, y, method):
 
 @inverse_hermite32_unjitted.defjvp
 def _hermite32_jvp(method, primals, tangents):
-    x1, x2, m1, m2, y = primals
-    t = inverse_hermite32_unjitted(x1, x2, m1, m2, y, method)
-    _, dP = jax.jvp(functools.partial(hermite, t=t), (x1, x2, m1, m2), tuple(tangents[:4]))
-    return t, _implicit_dt(x1, x2, m1, m2, y, t, tangents[4], dP, less=_less32)
+    t = inverse_hermite32_unjitted(*primals, method)
+    return t, _hermite_dt(primals, tangents, t, less=_less32)
 
 
 @_jit_outermost("method")
@@ -509,10 +513,8 @@ def inverse_hermite_unjitted(x1, x2, m1, m2, y, method):
 
 @inverse_hermite_unjitted.defjvp
 def _hermite_inverse_jvp(method, primals, tangents):
-    x1, x2, m1, m2, y = primals
-    t = inverse_hermite_unjitted(x1, x2, m1, m2, y, method)
-    _, dP = jax.jvp(functools.partial(hermite, t=t), (x1, x2, m1, m2), tangents[:4])
-    return t, _implicit_dt(x1, x2, m1, m2, y, t, tangents[4], dP)
+    t = inverse_hermite_unjitted(*primals, method)
+    return t, _hermite_dt(primals, tangents, t)
 
 
 def _inverse_hermite_on_jax(be, x1, x2, m1, m2, y, method):

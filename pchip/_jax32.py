@@ -3,7 +3,7 @@
 TPUs have no float64 and JAX's default mode none either, so here every traced
 operation is a float32 or int32 one; the extra precision the certificate
 needs comes from float-float pairs (error-free transformations in float32,
-as the float64 kernel uses double-double).  :func:`inverse32_encoded` is,
+as the float64 kernel uses double-double).  :func:`pchip32_encoded` is,
 per element:
 
 1. **Conventions** (clamping, NaN, x1 == x2) on the ordered bit patterns, so
@@ -45,7 +45,7 @@ from ._core.candidates import halley, quadratic_start
 from ._core.certificate import SINGLE_BOUND_ABSOLUTE, SINGLE_BOUND_RELATIVE, SINGLE_SMALLEST_T
 
 __all__ = ["BACKEND32", "ordered32", "widen_bits", "pchip32_encoded", "hermite32_encoded",
-           "bezier32_encoded", "inverse32_encoded", "inverse32_on", "inverse_hermite32_on", "bezier_parameter32_on"]
+           "bezier32_encoded", "inverse32_on", "inverse_hermite32_on", "bezier_parameter32_on"]
 
 #: A neighbour beyond this many times d1 counts as this (the tangent is 2 d1 to 2^-48).
 _CAP = np.float32(2.0 ** 48)
@@ -357,11 +357,6 @@ def bezier32_encoded(p1x, p2x, x, accurate=True):
     half = _f(0.5)
     return _segment(zero, half * one, half * x, (half * one, zero), (half * m1[0], half * m1[1]),
                     (half * m2[0], half * m2[1]), fixed, value, accurate)
-
-
-def inverse32_encoded(x0, x1, x2, x3, y, accurate):
-    """The PCHIP inversion (:func:`pchip32_encoded`), the name the float64 kernel's front end mirrors."""
-    return pchip32_encoded(x0, x1, x2, x3, y, accurate)
 
 
 def widen_bits(a):
