@@ -95,12 +95,14 @@ benchmark: $(STAMP)
 # files; hours on 2 cores): `make mutation MUTANTS="pchip._core.certificate.x_certify*"`
 # runs a part, by mutmut's names (module, then x_function or xǁClassǁmethod).
 # Run with PCHIP_NO_NUMBA=1: mutmut changes the interpreted functions, which the
-# compiled kernel would not see.
+# compiled kernel would not see; and with JAX off (tests/conftest.py says why):
+# the mutants are judged by the NumPy and Python-float tests, the same core.
 MUTANTS ?=
+MUTATION_ENV := PCHIP_NO_NUMBA=1 PCHIP_TEST_BUDGET=0.05 HYPOTHESIS_PROFILE=mutation JAX_PLATFORMS=mutation-without-jax
 mutation: $(STAMP)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check "mutmut==3.8.1"
-	PCHIP_NO_NUMBA=1 PCHIP_TEST_BUDGET=0.05 $(BIN)/mutmut run --max-children 2 $(MUTANTS)
-	$(BIN)/mutmut results
+	$(MUTATION_ENV) $(BIN)/mutmut run --max-children 2 $(MUTANTS)
+	$(MUTATION_ENV) $(BIN)/python scripts/mutation_report.py --out docs/mutation.md
 
 # The book's packages (Sphinx, myst-nb, the theme, MathJax) are pinned in
 # requirements.lock with the rest, so $(STAMP) installs them and the book has no

@@ -1,6 +1,7 @@
 import os
 
 import jax
+import pytest
 from hypothesis import HealthCheck, settings
 
 # The tests are a program that uses pchip.jax: 64-bit mode on, once, at the
@@ -16,4 +17,27 @@ settings.register_profile(
     "ci", max_examples=200, deadline=None, print_blob=True,
     suppress_health_check=[HealthCheck.too_slow],
 )
+# `make mutation` runs a few thousand mutants: the same examples for each
+# (derandomized), so that a mutant's verdict does not depend on its draw.
+settings.register_profile(
+    "mutation", max_examples=50, deadline=None, derandomize=True, database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+# `make mutation` forks a child per mutant from a process that ran the tests:
+# XLA's thread pools do not survive a fork (a child that calls JAX waits on a
+# lock forever), so the run names a JAX platform that does not exist.  JAX then
+# never starts, and a test reaching for it is skipped there, after the NumPy
+# and Python-float checks it made before (those can still kill a mutant).
+JAX_OFF = "mutation-without-jax"
+
+if os.environ.get("JAX_PLATFORMS") == JAX_OFF:
+    @pytest.hookimpl(wrapper=True)
+    def pytest_pyfunc_call(pyfuncitem):
+        try:
+            return (yield)
+        except RuntimeError as error:
+            if f"'{JAX_OFF}'" in str(error):
+                pytest.skip("JAX is off in the mutation run")
+            raise

@@ -1,0 +1,163 @@
+"""Word the result of `make mutation` (mutmut's ``mutants/`` folder) as docs/mutation.md.
+
+The score per file, then every mutant that survived and every function no
+selected test reaches, each with the changed line and the one-line argument
+from ``docs/mutation-survivors.toml`` (why the mutant is harmless, or which test
+now kills it); a survivor without an argument is listed as ``not argued`` and
+makes the script exit 1, so that `make mutation` fails until each is argued.
+
+    python scripts/mutation_report.py --out docs/mutation.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import difflib
+import json
+import sys
+import tomllib
+from collections import Counter
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+# mutmut 3.8.1's exit codes (mutmut/stats.py), in the words of its own table.
+STATUS = {1: "killed", 3: "killed", 0: "survived", 5: "no tests", 33: "no tests",
+          36: "timeout", 24: "timeout", -24: "timeout", 152: "timeout", 255: "timeout",
+          None: "not checked"}
+COLUMNS = ("killed", "timeout", "survived", "no tests", "not checked", "other")
+
+
+def status(exit_code):
+    return STATUS.get(exit_code, "other")
+
+
+def functions(path: Path) -> dict[str, ast.FunctionDef]:
+    """Every function and method of a module by mutmut's mangled local name (x_f, xǁClassǁm)."""
+    found = {}
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef):
+            found[f"x_{node.name}"] = node
+        elif isinstance(node, ast.ClassDef):
+            for item in node.body:
+                if isinstance(item, ast.FunctionDef):
+                    found[f"xǁ{node.name}ǁ{item.name}"] = item
+    return found
+
+
+def mutant_bodies(path: Path) -> dict[str, list[str]]:
+    """The source lines of each ``..__mutmut_N`` / ``..__mutmut_orig`` function in a mutated copy."""
+    text = path.read_text(encoding="utf-8")
+    lines = text.splitlines()
+    bodies = {}
+    for node in ast.walk(ast.parse(text)):
+        if isinstance(node, ast.FunctionDef) and "__mutmut_" in node.name:
+            bodies[node.name] = lines[node.lineno:node.end_lineno]  # without the def line, whose name differs
+    return bodies
+
+
+def changed_line(orig: list[str], mutant: list[str]) -> tuple[int, str, str]:
+    """(offset in the body, old line, new line) of a mutant's first change."""
+    matcher = difflib.SequenceMatcher(a=orig, b=mutant, autojunk=False)
+    for tag, i1, i2, j1, j2 in matcher.get_opcodes():
+        if tag != "equal":
+            old = orig[i1].strip() if i1 < i2 else ""
+            new = mutant[j1].strip() if j1 < j2 else "(line removed)"
+            return i1, old, new
+    return 0, "", "(no textual change)"
+
+
+def read(source_paths, mutants_dir: Path):
+    rows, survivors, untested = [], [], {}
+    for source in source_paths:
+        meta = json.loads((mutants_dir / f"{source}.meta").read_text(encoding="utf-8"))
+        codes = meta["exit_code_by_key"]
+        counts = Counter(status(code) for code in codes.values())
+        rows.append((source, len(codes), counts))
+        real = functions(ROOT / source)
+        bodies = mutant_bodies(mutants_dir / source)
+        for name, code in sorted(codes.items(), key=lambda kv: _natural(kv[0])):
+            local = name.rpartition(".")[2]
+            mangled = local.partition("__mutmut_")[0]
+            if status(code) == "no tests":
+                untested.setdefault(f"{source}:{mangled}", 0)
+                untested[f"{source}:{mangled}"] += 1
+            if status(code) not in ("survived", "other"):
+                continue
+            offset, old, new = changed_line(bodies[f"{mangled}__mutmut_orig"], bodies[local])
+            line = real[mangled].lineno + 1 + offset if mangled in real else 0
+            survivors.append((name, status(code), f"{source}:{line}", old, new))
+    return rows, survivors, untested
+
+
+def _natural(name):
+    stem, _, number = name.rpartition("__mutmut_")
+    return (stem, int(number) if number.isdigit() else -1)
+
+
+def render(rows, survivors, untested, arguments, commit) -> tuple[str, int]:
+    out = ["# Mutation score of the core", "",
+           "Written by `make mutation` (mutmut 3.8.1 over pyproject.toml's `[tool.mutmut]` files and test "
+           "selection; `scripts/mutation_report.py`), on commit " + f"`{commit[:12]}`.",
+           "The mutants are judged by the NumPy and Python-float tests: JAX is off in the run and numba's "
+           "compiled kernel is not used (tests/conftest.py and the Makefile say why). A timeout counts as "
+           "killed, as mutmut counts it. Each survivor and each function no selected test reaches has a "
+           "one-line argument in `docs/mutation-survivors.toml`.", "",
+           "| file | mutants | " + " | ".join(COLUMNS) + " | score |",
+           "|---|" + "---:|" * (len(COLUMNS) + 2)]
+    total = Counter()
+    for source, n, counts in rows:
+        total.update(counts)
+        total["mutants"] += n
+        out.append(f"| `{source}` | {n} | " + " | ".join(str(counts.get(c, 0)) for c in COLUMNS)
+                   + f" | {_score(counts)} |")
+    out.append(f"| all | {total['mutants']} | " + " | ".join(str(total.get(c, 0)) for c in COLUMNS)
+               + f" | {_score(total)} |")
+    out += ["", "Score: (killed + timeout) / (killed + timeout + survived), mutmut's own rule.", ""]
+    unargued = 0
+    out += ["## Functions no selected test reaches", ""]
+    for key, n in sorted(untested.items()):
+        why = arguments.get(key)
+        unargued += why is None
+        out.append(f"- `{key}` ({n} mutants): {why or '**not argued**'}")
+    out += ["", "## Surviving mutants", ""]
+    for name, kind, where, old, new in survivors:
+        why = arguments.get(name)
+        unargued += why is None
+        extra = "" if kind == "survived" else f" ({kind})"
+        out.append(f"- `{name}`{extra}, `{where}`: `{old}` → `{new}`: {why or '**not argued**'}")
+    out += ["", f"Not argued: {unargued}.", ""]
+    return "\n".join(out), unargued
+
+
+def _score(counts):
+    caught = counts.get("killed", 0) + counts.get("timeout", 0)
+    tested = caught + counts.get("survived", 0)
+    return f"{100 * caught / tested:.1f} %" if tested else "n/a"
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--mutants", type=Path, default=ROOT / "mutants", help="mutmut's folder (default: mutants/)")
+    parser.add_argument("--arguments", type=Path, default=ROOT / "docs" / "mutation-survivors.toml",
+                        help="the survivors' arguments (default: docs/mutation-survivors.toml)")
+    parser.add_argument("--out", type=Path, required=True, help="where to write the report")
+    args = parser.parse_args(argv)
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mutmut"]
+    if not (args.mutants / "mutmut-stats.json").is_file():
+        parser.error(f"{args.mutants} holds no mutmut run: run `make mutation` first")
+    commit = json.loads((args.mutants / "mutmut-stats.json").read_text(encoding="utf-8")).get("git_commit") or "unknown"
+    arguments = {}
+    if args.arguments.is_file():
+        arguments = tomllib.loads(args.arguments.read_text(encoding="utf-8")).get("arguments", {})
+    rows, survivors, untested = read(config["source_paths"], args.mutants)
+    text, unargued = render(rows, survivors, untested, arguments, commit)
+    args.out.write_text(text, encoding="utf-8")
+    print(f"wrote {args.out}: {len(survivors)} survivors, {len(untested)} untested functions, {unargued} not argued")
+    return 1 if unargued else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
