@@ -2,7 +2,7 @@ import os
 
 import jax
 import pytest
-from hypothesis import HealthCheck, settings
+from hypothesis import HealthCheck, Phase, settings
 
 # The tests are a program that uses pchip.jax: 64-bit mode on, once, at the
 # start (pchip.jax itself changes no JAX setting; tests/test_jax.py checks it
@@ -18,9 +18,11 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow],
 )
 # `make mutation` runs a few thousand mutants: the same examples for each
-# (derandomized), so that a mutant's verdict does not depend on its draw.
+# (derandomized), so that a mutant's verdict does not depend on its draw, and
+# no shrinking (a mutant needs a failure, not the smallest one).
 settings.register_profile(
     "mutation", max_examples=50, deadline=None, derandomize=True, database=None,
+    phases=(Phase.explicit, Phase.reuse, Phase.generate), report_multiple_bugs=False,
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
@@ -41,3 +43,13 @@ if os.environ.get("JAX_PLATFORMS") == JAX_OFF:
             if f"'{JAX_OFF}'" in str(error):
                 pytest.skip("JAX is off in the mutation run")
             raise
+
+    def pytest_collection_modifyitems(items):
+        """Quickest tests first, by mutmut's own timings, so that a mutant's first failure comes soon
+        (mutmut runs each mutant with -x; the order changes no verdict)."""
+        import json
+        stats = os.path.join(os.getcwd(), "mutmut-stats.json")
+        if os.path.isfile(stats):
+            with open(stats, encoding="utf-8") as handle:
+                duration = json.load(handle).get("duration_by_test", {})
+            items.sort(key=lambda item: duration.get(item.nodeid, 0.0))

@@ -196,13 +196,13 @@ def test_ties_round_to_even():
 
 def _mixed_cases():
     rng = np.random.default_rng(8)
-    x, t0 = sample("unordered", 3000, rng)
-    return np.hstack([whole_range(5000, rng), adversarial(), np.vstack([x, paper.pchip(*x, t0)])])
+    x, t0 = sample("unordered", examples(3000), rng)
+    return np.hstack([whole_range(examples(5000), rng), adversarial(), np.vstack([x, paper.pchip(*x, t0)])])
 
 
 def test_python_floats_give_the_array_route_bits():
     cases = _mixed_cases()
-    assert cases.shape[1] >= 10_000 - 1200
+    assert cases.shape[1] >= examples(8000) + 800
     for method in ("fast", "accurate"):
         arrays = inverse(*cases, method=method)
         scalars = np.array([inverse(*c, method=method) for c in cases.T.tolist()])
