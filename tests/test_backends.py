@@ -21,7 +21,7 @@ import pytest
 from pchip._core import compiled, doubleword
 from pchip._core.backend import ELEMENTWISE, FLOAT32_JAX_OMITS, PRIMITIVES, Backend
 from pchip._core.backends import compiled as compiled_backend
-from pchip._core.backends.interpreted import NUMPY, SCALAR
+from pchip._core.backends.interpreted import NUMPY, NUMPY32, SCALAR
 from pchip._core.backends.jax import BACKEND, BACKEND32
 
 numba = pytest.importorskip("numba")
@@ -43,7 +43,7 @@ SIGNLESS_ZEROS = ("maximum", "minimum", "clip")
 
 
 def test_every_backend_declares_the_protocol():
-    for be in (NUMPY, SCALAR, BACKEND):
+    for be in (NUMPY, SCALAR, BACKEND, NUMPY32):
         assert isinstance(be, Backend), be.name
         assert [p for p in PRIMITIVES if not callable(getattr(be, p, None))] == [], be.name
     assert [p for p in PRIMITIVES if p not in FLOAT32_JAX_OMITS and not callable(getattr(BACKEND32, p, None))] == []
@@ -93,8 +93,8 @@ def reference(name, args, dtype):
         return (np.asarray(fn(*args)),)
 
 
-def run_numpy(name, args):
-    out = getattr(NUMPY, name)(*args)
+def run_numpy(name, args, be=NUMPY):
+    out = getattr(be, name)(*args)
     return tuple(np.asarray(o) for o in out) if isinstance(out, tuple) else (np.asarray(out),)
 
 
@@ -190,6 +190,7 @@ RUNNERS = {
     "compiled": (run_compiled, np.float64, False),
     "jax": (lambda name, args: run_jax(BACKEND, name, args), np.float64, True),
     "jax-float32": (lambda name, args: run_jax(BACKEND32, name, args), np.float32, True),
+    "numpy-float32": (lambda name, args: run_numpy(name, args, NUMPY32), np.float32, False),
 }
 
 
@@ -245,14 +246,15 @@ def test_every_backends_two_prod_is_within_its_bound_on_its_compiled_program(bac
     halves), whatever XLA contracts or recomputes."""
     from pchip._core import bound
     rng = np.random.default_rng(30)
-    single = backend == "jax-float32"
+    single = backend in ("jax-float32", "numpy-float32")
     a, b = random_doubles(rng, 4000, 60 if single else 400), random_doubles(rng, 4000, 60 if single else 400)
     a[:1000] = np.round(a[:1000] * 2.0 ** 20) / 2.0 ** 20 + 1.0      # near-integers: long products
     if single:
         a, b = a.astype(np.float32), b.astype(np.float32)
-    fmt = {"jax": bound.DOUBLE_XLA, "jax-float32": bound.SINGLE}.get(backend, bound.DOUBLE)
-    if backend == "numpy":
-        (p, e), (s, f) = NUMPY.two_prod(a, b), doubleword.two_sum(a, b)
+    fmt = {"jax": bound.DOUBLE_XLA, "jax-float32": bound.SINGLE, "numpy-float32": bound.SINGLE}.get(backend, bound.DOUBLE)
+    if backend in ("numpy", "numpy-float32"):
+        be = NUMPY32 if single else NUMPY
+        (p, e), (s, f) = be.two_prod(a, b), doubleword.two_sum(a, b)
     elif backend == "scalar":
         rows = [(SCALAR.two_prod(x, y), doubleword.two_sum(x, y)) for x, y in zip(a.tolist(), b.tolist())]
         p, e = (np.array(c) for c in zip(*[r[0] for r in rows]))

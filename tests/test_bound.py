@@ -24,7 +24,8 @@ import pytest
 import pchip
 from pchip import _jax32, fusible
 from pchip._core import bound, certificate, doubleword, tangents
-from pchip._core.backends.interpreted import NUMPY
+from pchip._core import inversions
+from pchip._core.backends.interpreted import NUMPY, NUMPY32
 from pchip._core.backends.jax import BACKEND as JAX64
 from pchip._core.backends.jax import BACKEND32
 
@@ -292,11 +293,17 @@ def float32_cases(seed, n):
     return [q[rows] for q in (x1, x2, m1, m2, y)], np.array(margins), np.array(answers, dtype=F32)
 
 
-def test_the_float32_kernel_decides_by_its_bound():
+@pytest.mark.parametrize("backend", ["numpy-float32", "xla"])
+def test_the_float32_kernel_decides_by_its_bound(backend):
+    """The float32 kernel, traced by XLA and run in NumPy float32 (NUMPY32: the same functions)."""
     args, margins, answers = float32_cases(55, 2 ** 18)
     below, above = margins <= max(BELOW), (margins >= min(ABOVE)) & (margins <= 2 ** 7)
     # cases close enough to the bound that one 2^8 away would decide them, or not
     assert np.sum(below & (margins >= 2.0 ** -7)) >= 3 and np.sum(above) >= 20, (margins[below], np.sum(above))
-    encoded = np.asarray(jax.jit(_jax32.hermite32_encoded, static_argnums=5)(*args, True))
+    if backend == "xla":
+        encoded = np.asarray(jax.jit(_jax32.hermite32_encoded, static_argnums=5)(*args, True))
+    else:
+        with np.errstate(all="ignore"):
+            encoded = inversions.hermite_encoded_direct(NUMPY32, *args, True)
     assert not (encoded[below] >= 0).any(), margins[below & (encoded >= 0)]
     assert np.array_equal(encoded[above], answers[above]), margins[above & (encoded != answers)]

@@ -204,3 +204,79 @@ def test_a_signalling_nan_gives_nan_without_a_warning():
         warnings.simplefilter("error")
         assert np.isnan(pchip.inverse(F32(0), F32(1), F32(3), F32(4), snan)[0])
         assert np.isnan(pchip.inverse_hermite(F32(0), F32(1), F32(1), F32(1), snan)[0])
+
+
+# --- the float32 kernel (pchip._jax32's, the code GPUs and TPUs run) on NumPy's float32 -----
+
+def _direct(kind, *args, accurate):
+    from pchip._core import inversions
+    from pchip._core.backends.interpreted import NUMPY32
+    run = {"pchip": inversions.pchip_encoded_direct, "hermite": inversions.hermite_encoded_direct,
+           "bezier": inversions.bezier_encoded_direct}[kind]
+    with np.errstate(all="ignore"):
+        encoded = run(NUMPY32, *(np.asarray(a, F32) for a in args), accurate)
+    assert encoded.dtype == np.float32
+    return encoded
+
+
+def _check_decided(encoded, expected, within):
+    """Every element the kernel decided (encoded > -1: the host gets -1 - t) is within `within`
+    float32 ulps of the exact root; returns the share it decided."""
+    decided = ~(encoded <= -1)
+    for got, exact in zip(encoded[decided].tolist(), np.asarray(expected)[decided].tolist()):
+        assert (np.isnan(got) and np.isnan(exact)) or oracle.ulps32(got, exact) <= within, (got, exact)
+    return decided.mean()
+
+
+@pytest.mark.parametrize("seed", [26, 27])
+def test_the_float32_kernel_on_numpy_decides_only_the_nearest_float32(seed):
+    """The float32 kernel's own rule (its candidate, its midpoint certificate and its bound), run in
+    NumPy float32 over the whole float32 range: whatever it decides is the float32 nearest the exact
+    root (the Fraction oracle), and ``fast`` is within 2 ulps of it; it decides most of a sample."""
+    x0, x1, x2, x3, y = held_out(seed, 1200)
+    expected = [oracle.expected32(*row) for row in zip(*(a.tolist() for a in (x0, x1, x2, x3, y)))]
+    assert _check_decided(_direct("pchip", x0, x1, x2, x3, y, accurate=True), expected, 0) > 0.6
+    assert _check_decided(_direct("pchip", x0, x1, x2, x3, y, accurate=False), expected, 2) > 0.6
+    rng = np.random.default_rng(seed)                # ordinary data: nearly everything decided
+    x = np.sort(rng.uniform(-1, 1, (4, 2000)), axis=0).astype(F32)
+    y = (x[1] + (x[2] - x[1]) * rng.random(2000)).astype(F32)
+    expected = [oracle.expected32(*row) for row in zip(*(a.tolist() for a in (*x, y)))]
+    assert _check_decided(_direct("pchip", *x, y, accurate=True), expected, 0) > 0.99
+    assert _check_decided(_direct("pchip", *x, y, accurate=False), expected, 2) > 0.99
+
+
+def test_the_float32_hermite_and_bezier_kernels_on_numpy_decide_only_the_nearest_float32():
+    rng = np.random.default_rng(28)
+    n = 1500
+    x1 = rng.uniform(-4, 4, n).astype(F32)
+    x2 = (x1 + rng.uniform(0, 4, n)).astype(F32)
+    d = x2.astype(np.float64) - x1
+    m1 = (d * rng.choice([0.0, 0.5, 1.0, 2.0, 2.9], size=n)).astype(F32)
+    m2 = (d * rng.choice([0.0, 1.0, 3.0], size=n)).astype(F32)
+    ok = np.array([oracle.hermite_is_monotone(*v) for v in zip(x1.tolist(), x2.tolist(), m1.tolist(), m2.tolist())])
+    x1, x2, m1, m2 = (a[ok] for a in (x1, x2, m1, m2))
+    y = _between(rng, x1, x2)
+    expected = [oracle.expected32_hermite(*row) for row in zip(*(a.tolist() for a in (x1, x2, m1, m2, y)))]
+    assert _check_decided(_direct("hermite", x1, x2, m1, m2, y, accurate=True), expected, 0) > 0.95
+    assert _check_decided(_direct("hermite", x1, x2, m1, m2, y, accurate=False), expected, 2) > 0.95
+    p1x, p2x = rng.random(600).astype(F32), rng.random(600).astype(F32)
+    p1x[:60], p2x[60:120] = 0.0, 1.0
+    x = (rng.random(600) ** 3).astype(F32)
+    expected = [oracle.expected32_hermite(0.0, 1.0, 3 * a, 3 * (1 - b), v)
+                for a, b, v in zip(p1x.tolist(), p2x.tolist(), x.tolist())]
+    assert _check_decided(_direct("bezier", p1x, p2x, x, accurate=True), expected, 0) > 0.95
+    assert _check_decided(_direct("bezier", p1x, p2x, x, accurate=False), expected, 2) > 0.95
+
+
+def test_the_float32_kernel_decides_the_same_bits_in_numpy_and_in_jax():
+    """Where both decide, NumPy's float32 run of the kernel and JAX's traced one give the same
+    float32: the correctly rounded root, whatever their quotients' last bits."""
+    import jax
+    from pchip import _jax32
+    x0, x1, x2, x3, y = held_out(29, 3000)
+    numpy_run = _direct("pchip", x0, x1, x2, x3, y, accurate=True)
+    with jax.enable_x64(False):
+        jax_run = np.asarray(jax.jit(lambda *a: _jax32.pchip32_encoded(*a, True))(x0, x1, x2, x3, y))
+    both = ~(numpy_run <= -1) & ~(jax_run <= -1)
+    assert both.mean() > 0.6
+    assert np.array_equal(numpy_run[both].view(np.int32), jax_run[both].view(np.int32))

@@ -12,6 +12,7 @@ backend                   module
 ``compiled``              :mod:`pchip._core.backends.compiled` (numba, element by element)
 ``jax``                   :mod:`pchip._core.backends.jax` (float64, JAX's 64-bit mode)
 ``jax-float32``           :mod:`pchip._core.backends.jax` (JAX's default mode; see :data:`FLOAT32_JAX_OMITS`)
+``numpy-float32``         :mod:`pchip._core.backends.interpreted` (the float32 kernel on NumPy, without JAX)
 ========================  =======================================================
 
 Every backend performs the same IEEE operations in the same order, so where

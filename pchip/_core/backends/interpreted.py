@@ -12,6 +12,11 @@ order, so NumPy arrays and Python floats give the same bits:
   (one inversion per frame), where NumPy's per-call overhead on one-element
   arrays would cost more than the arithmetic.  ``where`` is a conditional
   expression, so both branches are still evaluated, as in an array.
+* :data:`NUMPY32` -- NumPy float32 arrays: the float32 kernel of
+  :mod:`pchip._jax32` (the code GPUs and TPUs run) on the CPU without JAX,
+  every operation a float32 one.  It runs that kernel's functions
+  (``inversions.*_encoded_direct``) as they are, so the tests can hold the
+  kernel's rule to the exact root where JAX is not running (``make mutation``).
 
 A backend also says how undecided elements reach the exact fallback
 (:meth:`host_fix`): NumPy and Python call it directly, JAX through
@@ -25,9 +30,9 @@ import operator
 import numpy as np
 
 from .. import doubleword
-from ..formats import FLOAT64
+from ..formats import FLOAT32, FLOAT64
 
-__all__ = ["NumpyBackend", "ScalarBackend", "NUMPY", "SCALAR"]
+__all__ = ["NumpyBackend", "ScalarBackend", "NumpyFloat32Backend", "NUMPY", "SCALAR", "NUMPY32"]
 
 
 class _IEEEScaling:
@@ -253,5 +258,57 @@ class ScalarBackend(_IEEEScaling):
         return float(fix(*(np.array([a]) for a in args), np.array([-1.0 - encoded]))[0])
 
 
+def _f32(v):
+    return np.float32(v) if isinstance(v, float) else v
+
+
+class NumpyFloat32Backend(NumpyBackend):
+    """NumPy float32 arrays: the float32 JAX backend's contract with IEEE subnormals and no fusion.
+
+    What differs from :class:`pchip._core.backends.jax.JaxFloat32Backend`: quotients and
+    reciprocals are NumPy's correctly rounded ones (the contract allows an ulp or two; XLA's
+    fusible reciprocal is its own), comparisons read the values (no flush to move them), and
+    ``normalise`` scales by frexp/ldexp, keeping a subnormal where XLA would flush it to 0 (the
+    float32 certificate's absolute bound covers the flush, so keeping more is within it).  So
+    ``accurate`` decides the same correctly rounded float32 wherever both decide, and ``fast``
+    may differ from JAX's by the candidate's ulp or two.
+    """
+
+    name = "numpy-float32"
+    fmt = FLOAT32
+
+    @staticmethod
+    def where(c, a, b):
+        """np.where, with Python numbers as float32 constants (two Python floats would make float64)."""
+        return np.where(c, _f32(a), _f32(b))
+
+    @staticmethod
+    def split(a):
+        """a = hi + lo, hi the leading 12 bits of a's significand (masked), lo the other 12 (exact)."""
+        a = np.asarray(a, dtype=np.float32)
+        hi = (a.view(np.int32) & np.int32(~0xFFF)).view(np.float32)
+        return hi, a - hi
+
+    def two_prod(self, a, b, b_split=None):
+        """Dekker's product on the masked halves (NumPy contracts nothing into a multiply-add)."""
+        return doubleword.two_prod_of(self, a * b, a, b, b_split)
+
+    @staticmethod
+    def reciprocal(v):
+        return np.float32(1.0) / v
+
+    reciprocal_fused = reciprocal
+
+    @staticmethod
+    def frexp(v):
+        m, e = np.frexp(np.asarray(v, dtype=np.float32))
+        return m, e.astype(np.int32)
+
+    @staticmethod
+    def ldexp(v, k):
+        return np.ldexp(np.asarray(v, dtype=np.float32), np.asarray(k, dtype=np.int32))
+
+
 NUMPY = NumpyBackend()
 SCALAR = ScalarBackend()
+NUMPY32 = NumpyFloat32Backend()
