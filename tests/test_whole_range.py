@@ -432,3 +432,44 @@ def test_the_certificate_leaves_near_ties_to_the_fallback(monkeypatch):
     cases = np.array(list(_curved_near_ties(np.random.default_rng(32)))).T
     inverse(*cases)
     assert sum(calls) == cases.shape[1]
+
+
+# --- the exact fallback called directly: the solver's conventions on special values ---------
+
+SPECIAL = [math.nan, -math.inf, math.inf, -0.0, 0.0, 5e-324, -5e-324, 0.25, 1.0, -2.0, 3.0, 1e308, -1e308]
+
+
+def _same(a, b):
+    return (math.isnan(a) and math.isnan(b)) or (a == b and math.copysign(1.0, a) == math.copysign(1.0, b))
+
+
+def test_the_exact_fallback_follows_the_solvers_conventions_on_special_values():
+    """``pchip.exact_roots`` is public: called with NaN, infinities, signed zeros, subnormals or a
+    y outside the segment, its root is the solver's (whose conventions are its own code), on both
+    grids, and an infinite neighbour gives the tangent's limit as in the solver."""
+    rng = np.random.default_rng(33)
+    rows = rng.choice(len(SPECIAL), size=(6000, 5))
+    rows[:2000, 0] = rng.choice([1, 2], 2000)            # infinite neighbours, finite segments
+    rows[:2000, 1:4] = rng.choice([5, 7, 8, 9, 10], (2000, 3))
+    rows[:1000, 3] = rng.choice([1, 2], 1000)
+    cases = np.array(SPECIAL)[rows].T
+    with np.errstate(over="ignore"):
+        cases32 = cases.astype(np.float32)
+    want, want32 = inverse(*cases, method="accurate"), inverse(*cases32, method="accurate")
+    for row, row32, t, t32 in zip(cases.T.tolist(), cases32.T.tolist(), want.tolist(), want32.tolist()):
+        assert _same(exact_roots.pchip_root(*row), t), (row, t)
+        assert _same(float(exact_roots.pchip_roots32(*(np.array([v]) for v in row32), np.array([0.5]))[0]),
+                     t32), (row32, t32)
+    # a Hermite segment: y at or beyond an end gives that end (0 or 1), equal ends 1/2, whatever the
+    # tangents (but a NaN one); strictly inside, an infinite tangent gives NaN
+    for x1, x2, y, end in ((0.0, 1.0, 0.5, None), (1.0, 0.0, 0.5, None), (0.0, 1.0, -1.0, 0.0),
+                           (0.0, 1.0, 2.0, 1.0), (1.0, 0.0, 1.0, 0.0), (1.0, 0.0, -3.0, 1.0), (1.0, 1.0, 1.0, 0.5)):
+        for m in (math.inf, -math.inf):
+            assert _same(exact_roots.hermite_root(x1, x2, m, 0.0, y), math.nan if end is None else end)
+            assert _same(exact_roots.hermite_root(x1, x2, 0.0, m, y), math.nan if end is None else end)
+        assert math.isnan(exact_roots.hermite_root(x1, x2, math.nan, 0.0, y))
+        assert math.isnan(exact_roots.hermite_root(x1, x2, 0.0, 0.0, math.nan))
+    for p1x, p2x, x in ((0.25, 0.75, math.nan), (0.25, 0.75, -0.0), (0.25, 0.75, -1.0), (0.25, 0.75, 1.0),
+                        (0.25, 0.75, 2.0), (math.nan, 0.5, 0.5), (0.5, math.nan, 0.5)):
+        want = 0.0 if x <= 0 else (1.0 if x >= 1 else math.nan)
+        assert _same(exact_roots.bezier_root(p1x, p2x, x), want), (p1x, p2x, x)
