@@ -32,6 +32,13 @@ from pchip._core.backends.jax import BACKEND32
 F32 = np.float32
 
 
+@pytest.fixture(autouse=True)
+def _derived_afresh():
+    """The derivation's one cache (bound.operations, filled at import) emptied: each test derives
+    from the code as it is when the test runs (a mutant switched on after import included)."""
+    bound.operations.cache_clear()
+
+
 def relative_errors(got_hi, got_lo, exact):
     """max |hi + lo - exact| / |exact| over the rows, in fractions."""
     return max(abs(Fraction(float(high)) + Fraction(float(low)) - e) / abs(e)
