@@ -15,6 +15,8 @@ import argparse
 import ast
 import difflib
 import json
+import os
+import subprocess
 import sys
 import tomllib
 from collections import Counter
@@ -92,6 +94,34 @@ def read(source_paths, mutants_dir: Path):
     return rows, survivors, untested
 
 
+def bound_arguments(survivors, mutants_dir: Path) -> dict[str, str]:
+    """Computed arguments for the surviving mutants of bound.py (a derivation, whose output is the
+    shipped constants): scripts/mutation_bound_effects.py derives again under each mutant."""
+    names = [s[0] for s in survivors if s[0].startswith("pchip._core.bound.")]
+    if not names:
+        return {}
+    env = dict(os.environ, PYTHONPATH=str(mutants_dir.resolve()), JAX_PLATFORMS="mutation-without-jax",
+               PCHIP_NO_NUMBA="1")
+    run = subprocess.run([sys.executable, str(ROOT / "scripts" / "mutation_bound_effects.py")], input="\n".join(names),
+                         cwd=mutants_dir, env=env, capture_output=True, text=True, check=True)
+    effects = json.loads(run.stdout)
+    before = effects.pop("original")
+    keys = ("float64", "float32", "float64 absolute", "float32 absolute")
+    out = {}
+    for name, after in effects.items():
+        if "error" in after or not after["shipped"]:
+            continue                               # it breaks or moves a constant: to be killed
+        if after["exact"] == before["exact"]:
+            out[name] = ("harmless: bound.py imported and derived again under it, the four unrounded budgets "
+                         "are exactly the same rationals (an equivalent mutant, or code the derivation does not reach)")
+            continue
+        moved = ", ".join(f"{k} {change:+.2e} relatively" for k, change in zip(keys, after["relative change"])
+                          if change)
+        out[name] = (f"harmless: bound.py imported and derived again under it, the shipped constants are still the derived ones "
+                     f"(the round-up to a power of two absorbs {moved})")
+    return out
+
+
 def _natural(name):
     stem, _, number = name.rpartition("__mutmut_")
     return (stem, int(number) if number.isdigit() else -1)
@@ -104,7 +134,9 @@ def render(rows, survivors, untested, arguments, commit) -> tuple[str, int]:
            "The mutants are judged by the NumPy and Python-float tests: JAX is off in the run and numba's "
            "compiled kernel is not used (tests/conftest.py and the Makefile say why). A timeout counts as "
            "killed, as mutmut counts it. Each survivor and each function no selected test reaches has a "
-           "one-line argument in `docs/mutation-survivors.toml`.", "",
+           "one-line argument: written in `docs/mutation-survivors.toml`, or, for bound.py (a derivation "
+           "whose output is the shipped constants), computed by `scripts/mutation_bound_effects.py`, "
+           "which derives again under the mutant.", "",
            "| file | mutants | " + " | ".join(COLUMNS) + " | score |",
            "|---|" + "---:|" * (len(COLUMNS) + 2)]
     total = Counter()
@@ -149,10 +181,10 @@ def main(argv=None) -> int:
     if not (args.mutants / "mutmut-stats.json").is_file():
         parser.error(f"{args.mutants} holds no mutmut run: run `make mutation` first")
     commit = json.loads((args.mutants / "mutmut-stats.json").read_text(encoding="utf-8")).get("git_commit") or "unknown"
-    arguments = {}
-    if args.arguments.is_file():
-        arguments = tomllib.loads(args.arguments.read_text(encoding="utf-8")).get("arguments", {})
     rows, survivors, untested = read(config["source_paths"], args.mutants)
+    arguments = bound_arguments(survivors, args.mutants)
+    if args.arguments.is_file():
+        arguments.update(tomllib.loads(args.arguments.read_text(encoding="utf-8")).get("arguments", {}))
     text, unargued = render(rows, survivors, untested, arguments, commit)
     args.out.write_text(text, encoding="utf-8")
     print(f"wrote {args.out}: {len(survivors)} survivors, {len(untested)} untested functions, {unargued} not argued")

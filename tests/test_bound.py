@@ -170,6 +170,25 @@ def test_the_counts_are_the_codes():
 
 # --- the constants are the derivation --------------------------------------------------------
 
+def test_the_formats_built_again_are_ieees_and_derive_the_constants(monkeypatch):
+    """The model's three formats, built again here (the module builds its own at import): u is 2^-p,
+    the smallest normal and the exponent width are NumPy's, every field is as given, and the
+    derivation on the rebuilt formats gives the shipped constants."""
+    fields = ("name", "digits", "exponent_bits", "smallest_normal", "split", "cap", "smallest_step", "divides")
+    for name, dtype in (("DOUBLE", np.float64), ("DOUBLE_XLA", np.float64), ("SINGLE", np.float32)):
+        old = getattr(bound, name)
+        new = bound.Format(*(getattr(old, k) for k in fields))
+        assert all(getattr(new, k) == getattr(old, k) for k in fields + ("u",)), name
+        info = np.finfo(dtype)
+        assert new.u == Fraction(1, 2 ** (info.nmant + 1)) and new.digits == info.nmant + 1
+        assert new.smallest_normal == Fraction(float(info.tiny)) and new.exponent_bits == info.nexp
+        monkeypatch.setattr(bound, name, new)
+    relative, absolute = bound.derive()
+    assert Fraction(certificate.BOUND_RELATIVE) == relative and Fraction(certificate.BOUND_ABSOLUTE) >= absolute
+    assert (Fraction(certificate.SINGLE_BOUND_RELATIVE), Fraction(certificate.SINGLE_BOUND_ABSOLUTE)) == \
+        bound.derive_single()
+
+
 def test_the_constants_are_the_derivation():
     relative, absolute = bound.derive()
     assert Fraction(certificate.BOUND_RELATIVE) == relative
