@@ -460,6 +460,12 @@ def test_the_exact_fallback_follows_the_solvers_conventions_on_special_values():
         assert _same(exact_roots.pchip_root(*row), t), (row, t)
         assert _same(float(exact_roots.pchip_roots32(*(np.array([v]) for v in row32), np.array([0.5]))[0]),
                      t32), (row32, t32)
+    # the array wrappers (built at import; built again here, so that the test sees their code as it is)
+    start = np.full(cases.shape[1], 0.5)
+    for grid, rows, expected in ((exact_roots.DOUBLE, cases, want), (exact_roots.SINGLE, cases32, want32)):
+        got = exact_roots._vectorised(exact_roots.pchip_root, grid)(*rows, start)
+        assert got.dtype == expected.dtype and got.shape == expected.shape
+        assert np.array_equal(got, expected, equal_nan=True)
     # a Hermite segment: y at or beyond an end gives that end (0 or 1), equal ends 1/2, whatever the
     # tangents (but a NaN one); strictly inside, an infinite tangent gives NaN
     for x1, x2, y, end in ((0.0, 1.0, 0.5, None), (1.0, 0.0, 0.5, None), (0.0, 1.0, -1.0, 0.0),
