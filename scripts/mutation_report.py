@@ -122,12 +122,54 @@ def bound_arguments(survivors, mutants_dir: Path) -> dict[str, str]:
     return out
 
 
+def solver_arguments(survivors, mutants_dir: Path) -> tuple[dict[str, str], dict[str, str]]:
+    """(arguments, findings) for the surviving mutants outside bound.py: scripts/mutation_solver_effects.py
+    inverts a fixed sample under each.  Argued: ``accurate`` gives the same bits (it is certified) and
+    what changed stays inside the contracts (``fast`` within 8 float64 / 2 float32 ulps, only the
+    fallback count moving).  A finding: the sample shows the mutant breaks a contract (a test
+    must kill it), or shows no effect at all (the sample does not reach it: it stays not argued)."""
+    names = [s[0] for s in survivors if not s[0].startswith("pchip._core.bound.")]
+    if not names:
+        return {}, {}
+    env = dict(os.environ, PYTHONPATH=str(mutants_dir.resolve()), JAX_PLATFORMS="mutation-without-jax",
+               PCHIP_NO_NUMBA="1")
+    run = subprocess.run([sys.executable, str(ROOT / "scripts" / "mutation_solver_effects.py")],
+                         input="\n".join(names), cwd=mutants_dir, env=env, capture_output=True, text=True, check=True)
+    effects = json.loads(run.stdout)
+    return classify(effects.pop("original"), effects)
+
+
+def classify(base, effects):
+    """(arguments, findings) from the effects of mutants (``base``: without a mutant)."""
+    arguments, findings = {}, {}
+    for name, e in effects.items():
+        if "error" in e:
+            findings[name] = f"the sample raises under it ({e['error']}): a test must kill it"
+            continue
+        keep = {k: v for k, v in e.items() if k != "kernel decided"}
+        if keep == {k: v for k, v in base.items() if k != "kernel decided"} and e["kernel decided"] == base["kernel decided"]:
+            findings[name] = "no effect on the sample (it does not reach the change)"
+            continue
+        within = (e["accurate same"] and e["kernel decides right"] and e["fast ulps"] <= 8
+                  and e["float32 fast ulps"] <= 2)
+        change = (f"fast within {e['fast ulps']} ulps (float32 {e['float32 fast ulps']}), fallbacks "
+                  f"{base['fallbacks']} -> {e['fallbacks']}, float32 kernel decides {e['kernel decided']:.4f} "
+                  f"(was {base['kernel decided']:.4f})")
+        if within:
+            arguments[name] = (f"harmless on the effects sample: accurate's bits unchanged and every decided "
+                               f"float32 kernel answer right; what moved stays in the contracts ({change})")
+        else:
+            findings[name] = f"breaks a contract on the effects sample ({change}): a test must kill it"
+    return arguments, findings
+
+
 def _natural(name):
     stem, _, number = name.rpartition("__mutmut_")
     return (stem, int(number) if number.isdigit() else -1)
 
 
-def render(rows, survivors, untested, arguments, commit) -> tuple[str, int]:
+def render(rows, survivors, untested, arguments, commit, findings=None) -> tuple[str, int]:
+    findings = findings or {}
     out = ["# Mutation score of the core", "",
            "Written by `make mutation` (mutmut 3.8.1 over pyproject.toml's `[tool.mutmut]` files and test "
            "selection; `scripts/mutation_report.py`), on commit " + f"`{commit[:12]}`.",
@@ -136,7 +178,12 @@ def render(rows, survivors, untested, arguments, commit) -> tuple[str, int]:
            "killed, as mutmut counts it. Each survivor and each function no selected test reaches has a "
            "one-line argument: written in `docs/mutation-survivors.toml`, or, for bound.py (a derivation "
            "whose output is the shipped constants), computed by `scripts/mutation_bound_effects.py`, "
-           "which derives again under the mutant.", "",
+           "which derives again under the mutant; for the solver, computed by "
+           "`scripts/mutation_solver_effects.py`, which inverts a fixed sample larger than the tests' under "
+           "the mutant: argued where `accurate` keeps its bits (it is certified) and what moved stays in "
+           "the contracts (`fast` within 8 float64 / 2 float32 ulps, the fallback count). A survivor the "
+           "sample does not reach stays not argued, and so does one the sample shows breaking a contract "
+           "(a test must kill it).", "",
            "| file | mutants | " + " | ".join(COLUMNS) + " | score |",
            "|---|" + "---:|" * (len(COLUMNS) + 2)]
     total = Counter()
@@ -159,7 +206,8 @@ def render(rows, survivors, untested, arguments, commit) -> tuple[str, int]:
         why = arguments.get(name)
         unargued += why is None
         extra = "" if kind == "survived" else f" ({kind})"
-        out.append(f"- `{name}`{extra}, `{where}`: `{old}` → `{new}`: {why or '**not argued**'}")
+        seen = f" ({findings[name]})" if name in findings and why is None else ""
+        out.append(f"- `{name}`{extra}, `{where}`: `{old}` → `{new}`: {why or '**not argued**'}{seen}")
     out += ["", f"Not argued: {unargued}.", ""]
     return "\n".join(out), unargued
 
@@ -176,6 +224,8 @@ def main(argv=None) -> int:
     parser.add_argument("--arguments", type=Path, default=ROOT / "docs" / "mutation-survivors.toml",
                         help="the survivors' arguments (default: docs/mutation-survivors.toml)")
     parser.add_argument("--out", type=Path, required=True, help="where to write the report")
+    parser.add_argument("--no-effects", dest="effects", action="store_false",
+                        help="skip measuring the solver survivors' effects on a sample (minutes)")
     args = parser.parse_args(argv)
     config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mutmut"]
     if not (args.mutants / "mutmut-stats.json").is_file():
@@ -183,9 +233,11 @@ def main(argv=None) -> int:
     commit = json.loads((args.mutants / "mutmut-stats.json").read_text(encoding="utf-8")).get("git_commit") or "unknown"
     rows, survivors, untested = read(config["source_paths"], args.mutants)
     arguments = bound_arguments(survivors, args.mutants)
+    solver, findings = solver_arguments(survivors, args.mutants) if args.effects else ({}, {})
+    arguments.update(solver)
     if args.arguments.is_file():
         arguments.update(tomllib.loads(args.arguments.read_text(encoding="utf-8")).get("arguments", {}))
-    text, unargued = render(rows, survivors, untested, arguments, commit)
+    text, unargued = render(rows, survivors, untested, arguments, commit, findings)
     args.out.write_text(text, encoding="utf-8")
     print(f"wrote {args.out}: {len(survivors)} survivors, {len(untested)} untested functions, {unargued} not argued")
     return 1 if unargued else 0

@@ -75,3 +75,19 @@ def test_the_report_refuses_a_folder_without_a_run(tmp_path):
                           "--out", str(tmp_path / "m.md")], cwd=ROOT, capture_output=True, text=True)
     assert run.returncode == 2 and "holds no mutmut run" in run.stderr.splitlines()[-1]
     assert not (tmp_path / "m.md").exists()
+
+
+def test_a_solver_survivor_is_argued_only_when_accurate_keeps_its_bits_and_fast_its_contract():
+    report = _report()
+    base = {"accurate same": True, "kernel decides right": True, "kernel decided": 0.99, "fast ulps": 3,
+            "float32 fast ulps": 0, "fallbacks": 10}
+    effects = {"slower": dict(base, fallbacks=30, **{"fast ulps": 5}),
+               "unreached": dict(base),
+               "wrong": dict(base, **{"accurate same": False}),
+               "fast too far": dict(base, **{"fast ulps": 9}),
+               "kernel wrong": dict(base, **{"kernel decides right": False}),
+               "raises": {"error": "TypeError: x"}}
+    arguments, findings = report.classify(base, effects)
+    assert set(arguments) == {"slower"} and "fallbacks 10 -> 30" in arguments["slower"]
+    assert "does not reach" in findings["unreached"] and "raises" in findings["raises"]
+    assert all("must kill" in findings[k] for k in ("wrong", "fast too far", "kernel wrong", "raises"))
