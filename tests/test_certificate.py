@@ -225,6 +225,34 @@ def _whole_range_steps(rng, n):
     return np.ldexp(rng.uniform(0.5, 1.0, n), rng.integers(-1074, 1023, n))
 
 
+def test_the_harmonic_rule_on_equal_opposite_and_zero_slopes():
+    """Eq. (3)-(4) where random slopes never land: equal slopes give that slope, a sign change or a
+    zero gives 0 (monotone), and without the monotone rule a mean whose denominator cancels is 0;
+    with SciPy's weights too, against the exact weighted harmonic mean (Fractions)."""
+    from fractions import Fraction
+    from itertools import product
+
+    from pchip._core import tangents
+
+    slopes = [3.0, -3.0, 1e-300, -1e-300, 2.5e300, 0.0, 0.75]
+    pairs = np.array(list(product(slopes, slopes))).T
+    for weights, monotone in product([None, (1.0, 2.0), (2.0, 1.0)], [True, False]):
+        w = None if weights is None else tuple(np.full(pairs.shape[1], v) for v in weights)
+        got = tangents.harmonic(np, pairs[0], pairs[1], monotone=monotone, weights=w)
+        wp, wn = (Fraction(1), Fraction(1)) if weights is None else (Fraction(weights[0]), Fraction(weights[1]))
+        for (a, b), m in zip(pairs.T.tolist(), got.tolist()):
+            fa, fb = Fraction(a), Fraction(b)
+            if a == 0 or b == 0 or (monotone and (a > 0) != (b > 0)) or wp / fa + wn / fb == 0:
+                assert m == 0, (a, b, weights, monotone, m)
+                continue
+            want = (wp + wn) / (wp / fa + wn / fb)
+            if abs(want) > Fraction(np.finfo(float).max):
+                continue
+            assert abs(Fraction(m) - want) <= 4 * Fraction(2) ** -53 * abs(want), (a, b, weights, monotone, m)
+            if a == b:
+                assert m == a, (a, weights, m)
+
+
 def test_the_tangent_rule_agrees_in_every_arithmetic():
     """The harmonic rule, written once in pchip._core.tangents in four
     arithmetics: each agrees with the exact 2 d1 d / (d1 + d) (Fractions)."""
