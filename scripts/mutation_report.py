@@ -172,7 +172,7 @@ def render(rows, survivors, untested, arguments, commit, findings=None) -> tuple
     findings = findings or {}
     out = ["# Mutation score of the core", "",
            "Written by `make mutation` (mutmut 3.8.1 over pyproject.toml's `[tool.mutmut]` files and test "
-           "selection; `scripts/mutation_report.py`), on commit " + f"`{commit[:12]}`.",
+           "selection; `scripts/mutation_report.py`), on the core as of commit " + f"`{commit[:12]}`.",
            "The mutants are judged by the NumPy and Python-float tests: JAX is off in the run and numba's "
            "compiled kernel is not used (tests/conftest.py and the Makefile say why). A timeout counts as "
            "killed, as mutmut counts it. Each survivor and each function no selected test reaches has a "
@@ -230,7 +230,9 @@ def main(argv=None) -> int:
     config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mutmut"]
     if not (args.mutants / "mutmut-stats.json").is_file():
         parser.error(f"{args.mutants} holds no mutmut run: run `make mutation` first")
-    commit = json.loads((args.mutants / "mutmut-stats.json").read_text(encoding="utf-8")).get("git_commit") or "unknown"
+    # the commit of the mutated files as they are here (mutmut's own record is of its first run)
+    commit = subprocess.run(["git", "log", "-1", "--format=%H", "--", *config["source_paths"]], cwd=ROOT,
+                            capture_output=True, text=True).stdout.strip() or "unknown"
     rows, survivors, untested = read(config["source_paths"], args.mutants)
     arguments = bound_arguments(survivors, args.mutants)
     solver, findings = solver_arguments(survivors, args.mutants) if args.effects else ({}, {})

@@ -112,8 +112,8 @@ def _broken_references(path, text, module=None):
             broken.append(f"{path}: file {m.group(1)}")
     for m in list(_NAME.finditer(text)) + list(_ROLE.finditer(text)):
         name = m.group(1).rstrip(".")
-        if "__main__" in name or name.rpartition(".")[2] in _FILE_SUFFIXES:
-            continue
+        if "__main__" in name or name.rpartition(".")[2] in _FILE_SUFFIXES or "__mutmut_" in name:
+            continue                                  # mutmut's names of mutants (docs/mutation.md) are no code
         if not _name_exists(name, module):
             broken.append(f"{path}: name {name}")
     for m in _SECTION.finditer(text):

@@ -479,3 +479,45 @@ def test_the_exact_fallback_follows_the_solvers_conventions_on_special_values():
                         (0.25, 0.75, 2.0), (math.nan, 0.5, 0.5), (0.5, math.nan, 0.5)):
         want = 0.0 if x <= 0 else (1.0 if x >= 1 else math.nan)
         assert _same(exact_roots.bezier_root(p1x, p2x, x), want), (p1x, p2x, x)
+
+
+def _ulps_apart(a, b):
+    """Distance in ulps between arrays of one float dtype (NaN to NaN: 0; NaN to a number: huge)."""
+    bits = np.int64 if a.dtype == np.float64 else np.int32
+    top = 2 ** (8 * a.itemsize - 1) - 1
+
+    def key(v):
+        i = v.view(bits).astype(np.int64)
+        return np.where(i < 0, -(i & top), i)
+    return np.where(np.isnan(a) & np.isnan(b), 0,
+                    np.where(np.isfinite(a) & np.isfinite(b), np.abs(key(a) - key(b)), 2 ** 62))
+
+
+def test_fast_keeps_its_contract_beside_accurate_on_a_mixed_sample():
+    """``fast`` within 8 ulps of ``accurate`` (float64 keys and Hermite segments) and 2 float32 ulps
+    (float32 keys, NumPy and the float32 kernel), on the sample scripts/mutation_solver_effects.py
+    found candidate mutants breaking that the smaller samples above let pass; ``accurate`` is
+    certified, so it stands for the exact root here (the oracle checks it elsewhere)."""
+    from pchip import inverse_hermite
+    from pchip._core import inversions
+    from pchip._core.backends.interpreted import NUMPY32
+    rng = np.random.default_rng(2027)
+    n = 4000
+    keys = np.hstack([whole_range(n, rng), adversarial(rounds=10)])
+    with np.errstate(all="ignore"):
+        assert _ulps_apart(inverse(*keys, method="fast"), inverse(*keys)).max() <= 8
+        x1 = rng.uniform(-4, 4, n)
+        x2 = x1 + rng.uniform(1e-3, 4, n)
+        d = x2 - x1
+        segment = (x1, x2, d * rng.choice([0.0, 0.5, 1.0, 2.0, 2.9], n), d * rng.choice([0.0, 1.0, 2.5], n),
+                   x1 + d * rng.random(n))
+        assert _ulps_apart(inverse_hermite(*segment, method="fast"), inverse_hermite(*segment)).max() <= 8
+        keys32 = np.sort(rng.uniform(-1, 1, (4, n)), axis=0).astype(np.float32)
+        y32 = (keys32[1] + (keys32[2] - keys32[1]) * rng.random(n)).astype(np.float32)
+        accurate32 = inverse(*keys32, y32)
+        assert _ulps_apart(inverse(*keys32, y32, method="fast"), accurate32).max() <= 2
+        for accurate in (True, False):
+            kernel = inversions.pchip_encoded_direct(NUMPY32, *keys32, y32, accurate)
+            decided = ~(kernel <= -1)
+            assert decided.mean() > 0.99
+            assert _ulps_apart(kernel[decided], accurate32[decided]).max() <= (0 if accurate else 2)
