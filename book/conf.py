@@ -51,6 +51,7 @@ docs/reproducibility
 docs/camera
 docs/scale-out
 docs/layout
+docs/mutation
 docs/book
 ```
 
