@@ -39,8 +39,8 @@ def _unhex(text):
 def _derivation(bound, certificate):
     import numpy as np
     _clear(bound)
-    rel64 = max(bound.budget(f)[0] for f in (bound.DOUBLE, bound.DOUBLE_XLA))
-    abs64 = max(bound.budget(f)[1] for f in (bound.DOUBLE, bound.DOUBLE_XLA))
+    budgets = [bound.budget(f)[:2] for f in (bound.DOUBLE, bound.DOUBLE_XLA)]
+    rel64, abs64 = max(b[0] for b in budgets), max(b[1] for b in budgets)
     rel32, abs32, _ = bound.budget_single()
     derived, derived32 = bound.derive(), bound.derive_single()
     shipped = (Fraction(certificate.BOUND_RELATIVE) == derived[0]

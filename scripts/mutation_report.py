@@ -94,17 +94,22 @@ def read(source_paths, mutants_dir: Path):
     return rows, survivors, untested
 
 
+def _effects(script, names, mutants_dir: Path) -> dict:
+    """The JSON a scripts/mutation_*_effects.py prints for ``names``, run on the mutated package."""
+    env = dict(os.environ, PYTHONPATH=str(mutants_dir.resolve()), JAX_PLATFORMS="mutation-without-jax",
+               PCHIP_NO_NUMBA="1")
+    run = subprocess.run([sys.executable, str(ROOT / "scripts" / script)], input="\n".join(names),
+                         cwd=mutants_dir, env=env, capture_output=True, text=True, check=True)
+    return json.loads(run.stdout)
+
+
 def bound_arguments(survivors, mutants_dir: Path) -> dict[str, str]:
     """Computed arguments for the surviving mutants of bound.py (a derivation, whose output is the
     shipped constants): scripts/mutation_bound_effects.py derives again under each mutant."""
     names = [s[0] for s in survivors if s[0].startswith("pchip._core.bound.")]
     if not names:
         return {}
-    env = dict(os.environ, PYTHONPATH=str(mutants_dir.resolve()), JAX_PLATFORMS="mutation-without-jax",
-               PCHIP_NO_NUMBA="1")
-    run = subprocess.run([sys.executable, str(ROOT / "scripts" / "mutation_bound_effects.py")], input="\n".join(names),
-                         cwd=mutants_dir, env=env, capture_output=True, text=True, check=True)
-    effects = json.loads(run.stdout)
+    effects = _effects("mutation_bound_effects.py", names, mutants_dir)
     before = effects.pop("original")
     keys = ("float64", "float32", "float64 absolute", "float32 absolute")
     out = {}
@@ -131,11 +136,7 @@ def solver_arguments(survivors, mutants_dir: Path) -> tuple[dict[str, str], dict
     names = [s[0] for s in survivors if not s[0].startswith("pchip._core.bound.")]
     if not names:
         return {}, {}
-    env = dict(os.environ, PYTHONPATH=str(mutants_dir.resolve()), JAX_PLATFORMS="mutation-without-jax",
-               PCHIP_NO_NUMBA="1")
-    run = subprocess.run([sys.executable, str(ROOT / "scripts" / "mutation_solver_effects.py")],
-                         input="\n".join(names), cwd=mutants_dir, env=env, capture_output=True, text=True, check=True)
-    effects = json.loads(run.stdout)
+    effects = _effects("mutation_solver_effects.py", names, mutants_dir)
     return classify(effects.pop("original"), effects)
 
 

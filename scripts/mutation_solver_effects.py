@@ -40,12 +40,12 @@ def _sample():
 
 
 def _ulps(a, b):
-    def key(v):
-        i = v.view(np.int64 if v.dtype == np.float64 else np.int32).astype(np.int64)
-        return np.where(i < 0, -(i & (2 ** (8 * v.itemsize - 1) - 1)), i)
-    finite = np.isfinite(a) & np.isfinite(b)
-    both_nan = np.isnan(a) & np.isnan(b)
-    d = np.where(finite, np.abs(key(a) - key(b)), np.where(both_nan, 0, 2 ** 62))
+    """The largest distance in ulps (NaN to NaN: 0; NaN to a number: 2^62)."""
+    from pchip._core.bits import ordered
+    from pchip._core.formats import FLOAT32, FLOAT64
+    fmt = FLOAT64 if a.dtype == np.float64 else FLOAT32
+    apart = np.abs(ordered(a, fmt).astype(np.int64) - ordered(b, fmt).astype(np.int64))
+    d = np.where(np.isfinite(a) & np.isfinite(b), apart, np.where(np.isnan(a) & np.isnan(b), 0, 2 ** 62))
     return int(d.max()) if d.size else 0
 
 

@@ -483,14 +483,11 @@ def test_the_exact_fallback_follows_the_solvers_conventions_on_special_values():
 
 def _ulps_apart(a, b):
     """Distance in ulps between arrays of one float dtype (NaN to NaN: 0; NaN to a number: huge)."""
-    bits = np.int64 if a.dtype == np.float64 else np.int32
-    top = 2 ** (8 * a.itemsize - 1) - 1
-
-    def key(v):
-        i = v.view(bits).astype(np.int64)
-        return np.where(i < 0, -(i & top), i)
-    return np.where(np.isnan(a) & np.isnan(b), 0,
-                    np.where(np.isfinite(a) & np.isfinite(b), np.abs(key(a) - key(b)), 2 ** 62))
+    from pchip._core.bits import ordered
+    from pchip._core.formats import FLOAT32, FLOAT64
+    fmt = FLOAT64 if a.dtype == np.float64 else FLOAT32
+    apart = np.abs(ordered(a, fmt).astype(np.int64) - ordered(b, fmt).astype(np.int64))
+    return np.where(np.isnan(a) & np.isnan(b), 0, np.where(np.isfinite(a) & np.isfinite(b), apart, 2 ** 62))
 
 
 def test_fast_keeps_its_contract_beside_accurate_on_a_mixed_sample():
