@@ -242,15 +242,14 @@ def test_arguments_that_do_not_broadcast_are_named(entry):
         call(arguments)
 
 
-def test_the_matrix_covers_every_row_of_the_contract_and_prints_its_size(capsys):
+def test_the_matrix_covers_every_row_of_the_contract(record_property):
     rows = {row for row, _, _ in KINDS.values()} | {"arguments that do not broadcast",
                                                     "a Python float beyond float32's range beside float32 arguments"}
     assert rows == set(CONTRACT)
-    cells = len(list(_cells()))
-    with capsys.disabled():
-        print(f"\ncontract matrix: {len(ENTRY_POINTS)} entry points x their arguments x {len(KINDS)} kinds = "
-              f"{cells} cells (where the kind can denote the value), {len(ARRAY_ENTRY_POINTS)} key arrays x 15 "
-              f"kinds, 4 JAX entry points x 15 kinds")
+    # its size goes to pytest's report (--junitxml), not among the dots
+    record_property("contract_matrix", f"{len(ENTRY_POINTS)} entry points x their arguments x {len(KINDS)} kinds = "
+                                       f"{len(list(_cells()))} cells (where the kind can denote the value), "
+                                       f"{len(ARRAY_ENTRY_POINTS)} key arrays x 15 kinds, 4 JAX entry points x 15 kinds")
 
 
 @pytest.mark.parametrize("entry", sorted(FLOAT32_ENTRIES))
