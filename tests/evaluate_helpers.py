@@ -4,24 +4,12 @@ import time
 import numpy as np
 
 import pchip
+from pchip.examples.solvers import bisect20  # noqa: F401 -- README's shipped example, tested here
 
 
 def hermite(x1, x2, m1, m2, t):
     """The Hermite cubic H(t) (Eq. 9) from x1 to x2 with end tangents m1, m2."""
     return x1 + t * (m1 + t * (3 * (x2 - x1) - 2 * m1 - m2 + t * (m1 + m2 - 2 * (x2 - x1))))
-
-
-def bisect20(x1, x2, m1, m2, y):
-    """A deliberately poor scalar solver: 20 bisection steps on the Hermite cubic (Python floats)."""
-    lo, hi = 0.0, 1.0
-    rising = x2 > x1
-    for _ in range(20):
-        mid = 0.5 * (lo + hi)
-        if (hermite(x1, x2, m1, m2, mid) < y) == rising:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
 
 
 def bisect20_vectorised(x1, x2, m1, m2, y):

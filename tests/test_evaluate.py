@@ -104,6 +104,15 @@ def test_the_command_prints_the_row():
             line.startswith(f"| {s}: floor |") for line in lines)
 
 
+def test_the_readme_command_names_a_shipped_file(tmp_path):
+    """README's `python -m pchip evaluate pchip.examples.solvers:bisect20 ... --plot mine.png`, from any folder."""
+    out = subprocess.run([sys.executable, "-m", "pchip", "evaluate", "pchip.examples.solvers:bisect20", "--n", "10",
+                          "--plot", "mine.png"], cwd=tmp_path, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("pchip.examples.solvers:bisect20: hermite form") and (tmp_path / "mine.png").exists()
+    assert "pchip.examples.solvers:bisect20 --n 1000 --plot mine.png" in (ROOT / "README.md").read_text()
+
+
 @pytest.mark.parametrize("spec, words", [
     ("nosuchmodule:f", "cannot import module 'nosuchmodule'"),
     ("pchip:nosuchfunction", "module 'pchip' has no 'nosuchfunction'"),
