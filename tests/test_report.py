@@ -124,3 +124,12 @@ def test_the_exhaustive_runs_a_result_lacks_are_named_with_the_command_that_make
     section = report.render(one, verdict, "figures", "results").split("## 9.")[1]
     assert section.count("not in this exhaustive.json") == 3
     assert "`python -m pchip exhaustive --workload segments --backend jax` runs it" in section
+
+
+def test_an_undecided_verdict_does_not_read_as_an_explanation():
+    """A quick run's counts too few to decide said "explained by: too few cases to decide" (a contradiction)."""
+    from pchip.study import report
+    assert report._explained([], True, 100000, "no hypothesis tested") == \
+        "are not decided (too few cases to decide, n = 100000)"
+    assert report._explained(["a", "b"], True, 100000, "x") == "are explained by: a, b"
+    assert report._explained([], False, 100000, "no hypothesis tested") == "are explained by: no hypothesis tested"

@@ -193,17 +193,24 @@ def _hypotheses_section(hyps, verdict):
         "",
         "**Verdicts.**",
         "",
-        "- Newton's counts (and the delta 1e-8 count) are explained by: "
-        + (", ".join(explains_newton) if explains_newton else
-           f"{count_test.TOO_FEW} (n = {hyps[0]['samples']})" if too_few[1] else "no hypothesis tested") + ".",
-        "- The analytic counts are explained by: " + (", ".join(explains_analytic) if explains_analytic else
-                                                     f"{count_test.TOO_FEW} (n = {hyps[0]['samples']})" if too_few[0]
-                                                     else "no hypothesis tested (listed as unexplained below)") + ".",
+        "- Newton's counts (and the delta 1e-8 count) " + _explained(explains_newton, too_few[1], hyps[0]["samples"],
+                                                                     "no hypothesis tested") + ".",
+        "- The analytic counts " + _explained(explains_analytic, too_few[0], hyps[0]["samples"],
+                                              "no hypothesis tested (listed as unexplained below)") + ".",
         "- Ranked by the Poisson log-likelihood of the paper's Newton counts under each hypothesis' rates "
         "(higher is closer): " + "; ".join(f"{name} ({score:.1f})" for score, name in ranking) + ".",
         _tail_line(hyps),
     ]
     return "\n".join(text)
+
+
+def _explained(explaining, too_few, samples, otherwise):
+    """The verdict line's words: which hypotheses explain the counts, or that none could be told apart."""
+    if explaining:
+        return "are explained by: " + ", ".join(explaining)
+    if too_few:
+        return f"are not decided ({count_test.TOO_FEW}, n = {samples})"
+    return "are explained by: " + otherwise
 
 
 def _split_section(splits, over, beyond, rel):
@@ -220,7 +227,7 @@ def _split_section(splits, over, beyond, rel):
         for m, r in s["methods"].items():
             u, w = r["ulps"], r["worst_1pct"]
             where = (f"{w['flat_end_tangent']:.0f} / {w['near_quadratic']:.0f} / {w['t_near_end']:.0f}"
-                     if beyond[d][m] else "n/a (99 % within 1 ulp)")
+                     if beyond[d][m] else "none shown: its worst 1 % is within 1 ulp")
             rows.append([m, _fmt(u["q50"], 1), _fmt(u["q90"], 1), _fmt(u["q99"], 1), _fmt(u["q99.9"], 1),
                          _fmt(u["max"], 1), _fmt(u["within_1_ulp"], 2), _fmt(u["correctly_rounded"], 2), where])
         p = s["population"]
@@ -615,7 +622,7 @@ def _exhaustive_section(ex, verdict):
     head = "## 9. float32: the correctly rounded inverse, checked on every float32 value"
     if ex is None:
         return (head + "\n\nThe exhaustive check's result is not in this folder: `make exhaustive` writes "
-                "`results/exhaustive.json` (hours on 2 cores); `reproduce` does not run it.")
+                "`results/exhaustive.json` (its time: README, \"How long\"); `reproduce` does not run it.")
     runs = ex["runs"]
     intro = ("`pchip.inverse` keeps float32 inputs float32: `accurate` returns the float32 nearest the exact root "
              "of the float32 keys (the same exact PCHIP, tangents computed exactly from the keys), and `pchip.jax` "
