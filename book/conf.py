@@ -79,6 +79,10 @@ nb_execution_timeout = 300
 nb_execution_raise_on_error = True
 nb_execution_show_tb = True
 nb_execution_in_temp = False
+# The notebooks name the project's kernel, "pchip" (`make lab` installs it into .venv); the build
+# runs them on "python3", ipykernel's own kernel of the Python that builds, the same interpreter,
+# so the book needs no kernelspec installed.
+nb_kernel_rgx_aliases = {"pchip": "python3"}
 nb_merge_streams = True
 # A cell's Markdown output (IPython.display.Markdown) is read as MyST, so its tables are tables
 # (myst-nb's default, CommonMark, has none).
