@@ -8,23 +8,34 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+import matplotlib.ticker as mticker
 import numpy as np
 from matplotlib.animation import FuncAnimation, PillowWriter
 
 from ..camera import zoom_speeds
-from .figures import COLOURS, STYLE
+from .figures import COLOURS, DOUBLE, drawing_style
 from .publish import replacing
 
-__all__ = ["plot", "animate", "LANDMARKS"]
+__all__ = ["plot", "animate", "LANDMARKS", "PRINT_WIDTH"]
+
+#: The print width (inches) of :func:`plot`'s figure: the full width of a two-column page.
+PRINT_WIDTH = DOUBLE
 
 
 def plot(path, fps):
-    """Path in 3D with the keys, the time warp u(T), and the zoom speeds (a figure)."""
+    """Path in 3D with the keys, the time warp u(T), and the zoom speeds (a figure).
+
+    Drawn at 7.2 in (:data:`PRINT_WIDTH`, a two-column page's full width): three panels side
+    by side.  For a path whose scale never changes (a flythrough) the third panel shows the
+    camera's speed |d position / dT| instead: there is no zoom to show, and the speed is what
+    the viewer experiences of the time warp (where the camera rushes between two keys close
+    in time, where it slows down), which the u(T) panel beside it does not show."""
     k, T, ch = path.frames(fps)
     keys = path.keys
     speeds = zoom_speeds(keys, T, ch["u"])
-    with plt.style.context(STYLE):
-        fig = plt.figure(figsize=(7.0, 2.6), layout="constrained")
+    with plt.style.context(drawing_style()):
+        fig = plt.figure(figsize=(PRINT_WIDTH, 2.7), layout="constrained")
+        fig.get_layout_engine().set(wspace=0.08)    # a gap for the 3-D panel's z label
         ax = fig.add_subplot(1, 3, 1, projection="3d")
         p = ch["position"]
         ax.plot(p[:, 0], p[:, 1], p[:, 2], color=COLOURS[0], label="camera")
@@ -32,7 +43,13 @@ def plot(path, fps):
                 label="target")
         ax.scatter(*keys.positions.T, color="black", s=10, label="keys")
         ax.set_title("path and keys")
-        ax.legend(loc="upper left", fontsize=6)
+        for axis, name in ((ax.xaxis, "x"), (ax.yaxis, "y"), (ax.zaxis, "z")):
+            axis.set_major_locator(mticker.MaxNLocator(3))     # few ticks: a small panel seen at a slant
+            axis.set_label_text(name)
+            axis.labelpad = -6 if name == "z" else -4    # z's label sits right of the panel, by the next one
+        ax.tick_params(pad=-2)
+        ax.set_box_aspect(None, zoom=0.85)   # room inside the panel for the axis labels
+        ax.legend(loc="upper left", bbox_to_anchor=(-0.08, 1.02), handlelength=1.6)
         ax2 = fig.add_subplot(1, 3, 2)
         ax2.plot(T, ch["u"], color=COLOURS[0])
         ax2.plot(keys.times, np.arange(keys.times.size), "o", color="black", markerfacecolor="white")
@@ -40,19 +57,22 @@ def plot(path, fps):
         ax2.set_ylabel("key parameter u")
         ax2.set_title("time warp u(T)")
         ax3 = fig.add_subplot(1, 3, 3)
+        ax3.set_xlabel("time T (s)")
         if np.ptp(keys.scales) == 0:
-            ax3.text(0.5, 0.5, "constant scale:\nno zoom channel", ha="center", va="center",
-                     transform=ax3.transAxes)
-            ax3.set_xticks([])
-            ax3.set_yticks([])
+            speed = np.linalg.norm(path.velocity(ch["u"]), axis=1)
+            at_keys = np.linalg.norm(path.velocity(np.arange(float(keys.times.size))), axis=1)
+            ax3.plot(T, speed, color=COLOURS[0])
+            ax3.plot(keys.times, at_keys, "o", color="black", markerfacecolor="white")
+            ax3.set_ylim(0.0, None)
+            ax3.set_ylabel("camera speed (units/s)")
+            ax3.set_title("camera speed (constant scale)")
         else:
             for name, style in (("regular", ":"), ("PCHIP", "--"), ("LPCHIP", "-")):
                 label = name + (" (gaps: scale <= 0)" if np.isnan(speeds[name]).any() else "")
                 ax3.plot(T, speeds[name], style, label=label, linewidth=1.5)
-            ax3.legend(fontsize=6)
-            ax3.set_xlabel("time T (s)")
+            ax3.legend()
             ax3.set_ylabel(r"$d\,\log_{10}(\mathrm{scale})/dT$")
-        ax3.set_title("experienced zoom speed")
+            ax3.set_title("experienced zoom speed")
     return fig
 
 

@@ -19,6 +19,7 @@ each claim on the plotted data).  Every function returns ``(fig, data)``.
 """
 from __future__ import annotations
 
+from contextlib import contextmanager
 from importlib import resources
 from pathlib import Path
 
@@ -32,14 +33,113 @@ import numpy as np  # noqa: E402
 from ..spline import Spline  # noqa: E402
 from .publish import replacing  # noqa: E402
 
-__all__ = ["STYLE", "COLOURS", "FIGURES", "BREAKPOINTS", "excursion", "path_figure",
+__all__ = ["STYLE", "drawing_style", "extra_style", "check_style", "COLUMN", "DOUBLE", "PRINT_WIDTH", "COLOURS", "FIGURES", "BREAKPOINTS", "excursion", "path_figure",
            "fig4", "fig5", "fig6", "save", "write_all", "ulp_histogram", "error_vs_conditioning",
            "ULP_FLOOR", "METHOD_LABELS", "METHOD_STYLES"]
 
 #: The figures' matplotlib style (package data).
 STYLE = str(resources.files(__package__) / "pchip.mplstyle")
+
+#: Styles applied on top of :data:`STYLE` (innermost :func:`extra_style` last); empty by default.
+_EXTRA_STYLES: list = []
+
+
+def drawing_style():
+    """The styles every figure is drawn and saved in: :data:`STYLE`, then any given to
+    :func:`extra_style` (a list for ``plt.style.context``)."""
+    return [STYLE, *_EXTRA_STYLES]
+
+
+def check_style(style):
+    """``style`` if Matplotlib can use it, else ValueError: a style name (``ggplot``; those of
+    scienceplots, ``ieee`` or ``nature``, where it is installed), a dotted ``package.style``
+    name, or the path of a readable .mplstyle file whose every line Matplotlib understands."""
+    import matplotlib.style as mstyle
+    text = str(style)
+    if text not in mstyle.available and "/" not in text and not text.endswith(".mplstyle"):
+        try:
+            import scienceplots  # noqa: F401   registers its styles (science, ieee, nature, ...)
+        except ImportError:
+            pass
+    if text in mstyle.available:
+        return text
+    path = Path(text).expanduser()
+    if path.is_file():
+        try:
+            lines = path.read_text(encoding="utf-8").splitlines()
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ValueError(f"cannot read the style file {text}: {getattr(exc, 'strerror', None) or exc}") from None
+        _check_style_lines(text, lines)
+        return str(path)
+    if "/" in text or text.endswith(".mplstyle"):
+        reason = "it is a folder" if path.is_dir() else "no such file"
+        raise ValueError(f"cannot read the style file {text}: {reason}")
+    if "." in text:
+        try:                                   # a style of an installed package, "package.style"
+            with plt.style.context(text):
+                pass
+            return text
+        except Exception:                      # noqa: BLE001  whatever the package raises: not a style
+            pass
+    examples = ", ".join(n for n in ("ggplot", "classic", "grayscale") if n in mstyle.available)
+    raise ValueError(f"unknown style {text!r}: give a Matplotlib style name (e.g. {examples}) "
+                     "or the path of a .mplstyle file")
+
+
+def _check_style_lines(name, lines):
+    """ValueError unless every setting of a .mplstyle file is a known rcParam with a valid value
+    (Matplotlib itself only logs a bad line and goes on)."""
+    checked = matplotlib.RcParams()
+    for number, line in enumerate(lines, 1):
+        quoted, kept = False, []
+        for c in line:                      # a comment starts at a # outside quotes, as in matplotlibrc
+            if c == '"':
+                quoted = not quoted
+            elif c == "#" and not quoted:
+                break
+            kept.append(c)
+        setting = "".join(kept).strip()
+        if not setting:
+            continue
+        key, colon, value = setting.partition(":")
+        key, value = key.strip(), value.strip().strip('"')
+        if not colon or key not in matplotlib.rcParams:
+            raise ValueError(f"{name}, line {number}: {setting!r} is not a Matplotlib setting")
+        try:
+            checked[key] = value
+        except (ValueError, TypeError) as exc:
+            raise ValueError(f"{name}, line {number}: bad value for {key}: {exc}") from None
+
+
+@contextmanager
+def extra_style(style):
+    """Within this block every figure is drawn and saved with ``style`` (a style name or a
+    .mplstyle path, see :func:`check_style`) on top of :data:`STYLE`; None: the project style only.
+    A figure's print width stays its own: only the look changes."""
+    if style is None:
+        yield
+        return
+    _EXTRA_STYLES.append(check_style(style))
+    try:
+        yield
+    finally:
+        _EXTRA_STYLES.pop()
 RULES = (("regular", "Regular"), ("harmonic", "Harmonic"), ("monotone", "Harmonic and monotonic"))
 COLOURS = ("#1f5fa8", "#c0392b")
+
+#: Print widths (inches): one journal column, and the full width of a two-column page.
+COLUMN = 3.5
+DOUBLE = 7.2
+
+#: The print width of every figure (by the stem of its file in figures/); each is drawn at
+#: exactly this width, every font at least 7 pt there (tests/test_figure_layout.py).
+PRINT_WIDTH = {
+    "fig1": DOUBLE, "fig2": DOUBLE, "fig3": DOUBLE,          # three panels side by side
+    "fig4": DOUBLE, "fig5": DOUBLE, "fig6": DOUBLE,          # value and zoom speed side by side
+    "study_ulp_histogram": DOUBLE,                           # two distributions side by side
+    "study_error_vs_conditioning": DOUBLE,                   # four methods side by side
+    "study_solvers": DOUBLE,                                 # long solver names and a wide log axis
+}
 SAMPLES_PER_SEGMENT = 200
 
 #: Figs. 1-3: two breakpoint sets each, as (horizontal, vertical) keys.
@@ -80,11 +180,13 @@ def excursion(curve, keys, u):
 
 
 def path_figure(number):
-    """Figs. 1-3: both breakpoint sets under the three tangent rules."""
+    """Figs. 1-3: both breakpoint sets under the three tangent rules.
+
+    Drawn at 7.2 in (:data:`DOUBLE`, a two-column page's full width): three panels side by side."""
     sets = BREAKPOINTS[number]
     data = {"sets": []}
-    with plt.style.context(STYLE):
-        fig, axes = plt.subplots(1, 3, figsize=(7.0, 2.3), sharex=True, sharey=True,
+    with plt.style.context(drawing_style()):
+        fig, axes = plt.subplots(1, 3, figsize=(DOUBLE, 2.3), sharex=True, sharey=True,
                                  layout="constrained")
         for i, (hx, vy) in enumerate(sets):
             u = _dense(len(hx))
@@ -104,7 +206,7 @@ def path_figure(number):
     return fig, data
 
 
-def _zoom_figure(x_keys, y_keys, dotted, dotted_label, points, title, figsize=(7.0, 2.6),
+def _zoom_figure(x_keys, y_keys, dotted, dotted_label, points, title, figsize=(DOUBLE, 2.6),
                  yticks=None, speed_log=False):
     """Value (log axis) and experienced zoom speed of a dotted curve vs LPCHIP."""
     u = _dense(len(y_keys))
@@ -113,7 +215,7 @@ def _zoom_figure(x_keys, y_keys, dotted, dotted_label, points, title, figsize=(7
     x = np.interp(u, np.arange(len(x_keys)), x_keys)
     data = {"x": x, "x_keys": np.asarray(x_keys), "y_keys": np.asarray(y_keys), "curves": curves,
             "speed": {}}
-    with plt.style.context(STYLE):
+    with plt.style.context(drawing_style()):
         fig, (ax, ax2) = plt.subplots(1, 2, figsize=figsize, layout="constrained")
         for name, y, style in ((dotted_label, curves[dotted_label], ":"), ("LPCHIP", curves["LPCHIP"], "-")):
             colour = COLOURS[0] if name == "LPCHIP" else COLOURS[1]
@@ -149,7 +251,9 @@ def _zoom_figure(x_keys, y_keys, dotted, dotted_label, points, title, figsize=(7
 
 
 def fig4(base=3.146):
-    """Regular cubic Hermite (dotted) vs LPCHIP (solid), six breakpoints base^x."""
+    """Regular cubic Hermite (dotted) vs LPCHIP (solid), six breakpoints base^x.
+
+    Drawn at 7.2 in (:data:`DOUBLE`): the value and the experienced zoom speed side by side."""
     x_keys = np.arange(6.0)
     y_keys = base ** x_keys
     regular = Spline(y_keys, tangents="regular", paper_thresholds=True)
@@ -158,7 +262,9 @@ def fig4(base=3.146):
 
 
 def fig5():
-    """PCHIP (dotted) vs LPCHIP (solid) in a dynamic exponential zoom."""
+    """PCHIP (dotted) vs LPCHIP (solid) in a dynamic exponential zoom.
+
+    Drawn at 7.2 in (:data:`DOUBLE`): the value and the experienced zoom speed side by side."""
     x_keys = np.arange(float(len(DYNAMIC_ZOOM_LOG10)))
     y_keys = 10.0 ** np.array(DYNAMIC_ZOOM_LOG10)
     return _zoom_figure(x_keys, y_keys, Spline(y_keys, paper_thresholds=True), "PCHIP", [(2.0, 1e2, r"(2, 10$^2$)")],
@@ -166,7 +272,9 @@ def fig5():
 
 
 def fig6():
-    """PCHIP vs LPCHIP for 10^(16x), x = 0..16 (values up to 10^256)."""
+    """PCHIP vs LPCHIP for 10^(16x), x = 0..16 (values up to 10^256).
+
+    Drawn at 7.2 in (:data:`DOUBLE`): the value and the experienced zoom speed side by side."""
     x_keys = np.arange(17.0)
     y_keys = 10.0 ** (16.0 * x_keys)
     return _zoom_figure(x_keys, y_keys, Spline(y_keys, paper_thresholds=True), "PCHIP",
@@ -190,9 +298,10 @@ _METADATA = {"png": {"Software": None}, "pdf": {"CreationDate": None, "ModDate":
                                                "Creator": None}}
 
 
-def draw_into(fig, path, ext):
-    """Write ``fig`` deterministically into ``path`` (a temporary file of the caller) as ``ext``."""
-    with plt.style.context(STYLE):
+def draw_into(fig, path, ext, style=None):
+    """Write ``fig`` deterministically into ``path`` (a temporary file of the caller) as ``ext``
+    (``style``: one drawn on top of the project's, as in :func:`extra_style`)."""
+    with extra_style(style), plt.style.context(drawing_style()):
         fig.savefig(path, format=ext, metadata=_METADATA[ext])
 
 
@@ -239,40 +348,44 @@ ULP_FLOOR = 1e-3
 def ulp_histogram(splits):
     """Cumulative distribution of |t - t*| in ulps (exact), per method and distribution.
 
-    The vertical line at 0.5 ulp separates the correctly rounded results.
+    The vertical line at 0.5 ulp separates the correctly rounded results.  Each method's
+    largest error (per distribution) is in its legend label, below the panels: inside them
+    any text would sit on the curves or the 0.5-ulp line.  Drawn at 7.2 in (:data:`DOUBLE`):
+    one panel per distribution, side by side.
     """
-    with plt.style.context(STYLE):
-        fig, axes = plt.subplots(1, len(splits), figsize=(7.0, 2.9), sharey=True, layout="constrained")
+    largest = {m: " / ".join(f"{np.max(split['arrays'][m]):.3g}" for split in splits.values())
+               for m in METHOD_STYLES}
+    with plt.style.context(drawing_style()):
+        fig, axes = plt.subplots(1, len(splits), figsize=(DOUBLE, 3.1), sharey=True, layout="constrained")
         for k, (ax, (dist, split)) in enumerate(zip(np.atleast_1d(axes), splits.items())):
             # the 0.5-ulp line first and light, so that no curve hides behind it
             ax.axvline(0.5, color="0.55", linewidth=0.6, linestyle="--", zorder=0)
-            largest = []
             for m, (colour, style) in METHOD_STYLES.items():
                 ulps = np.sort(split["arrays"][m])
                 frac = 1.0 - np.arange(ulps.size) / ulps.size
                 ax.step(np.maximum(ulps, ULP_FLOOR), frac, style, color=colour, where="post",
-                        label=METHOD_LABELS[m] if k == 0 else None, linewidth=1.4)
-                largest.append(f"{METHOD_LABELS[m].split(': ')[-1]}: {ulps[-1]:.3g}")
-            ax.text(0.03, 0.04, "largest error (ulps)\n" + "\n".join(largest), transform=ax.transAxes,
-                    fontsize=5.5, va="bottom", ha="left")
+                        label=f"{METHOD_LABELS[m]}: {largest[m]}" if k == 0 else None, linewidth=1.4)
             ax.set_xscale("log")
             ax.set_yscale("log")
             ax.set_xlim(ULP_FLOOR, None)
             ax.set_title(f"{dist} inputs ({split['samples']} cases)")
             ax.set_xlabel(r"error $|t - t^*|$ in ulps of $t^*$")
         np.atleast_1d(axes)[0].set_ylabel("fraction of cases with error >= x")
-        fig.legend(loc="outside lower center", fontsize=6, ncol=4,
-                   title=r"dashed: 0.5 ulp (correctly rounded at or left of it); errors below $10^{-3}$ "
-                         r"drawn at $10^{-3}$", title_fontsize=5.5)
+        fig.legend(loc="outside lower center", ncol=2, columnspacing=3.0,
+                   title=f"after each method: its largest error in ulps ({' / '.join(splits)} inputs)\n"
+                         r"dashed: 0.5 ulp (correctly rounded at or left of it); errors below $10^{-3}$ "
+                         r"drawn at $10^{-3}$", title_fontsize=7)
     return fig
 
 
 def error_vs_conditioning(splits, distribution="unordered"):
-    """Each method's error against the ulp condition number of the inverse."""
+    """Each method's error against the ulp condition number of the inverse.
+
+    Drawn at 7.2 in (:data:`DOUBLE`): one panel per method, four side by side."""
     split = splits[distribution]
     cond = split["arrays"]["condition"]
-    with plt.style.context(STYLE):
-        fig, axes = plt.subplots(1, 4, figsize=(7.0, 2.3), sharex=True, sharey=True, layout="constrained")
+    with plt.style.context(drawing_style()):
+        fig, axes = plt.subplots(1, 4, figsize=(DOUBLE, 2.3), sharex=True, sharey=True, layout="constrained")
         for ax, (m, (colour, _)) in zip(axes, METHOD_STYLES.items()):
             err = np.maximum(split["arrays"][m], 0.1)
             ax.loglog(cond, err, ".", color=colour, markersize=1.5, alpha=0.5, rasterized=True)
@@ -294,12 +407,15 @@ SOLVER_ERROR_RANGE = (1e-2, 1e18)
 def solvers_in_use(rows):
     """The solvers-in-use study (:mod:`pchip.study.solvers`): per solver, the median,
     99th percentile and maximum error in ulps of t*, one colour per input set,
-    with each set's failure share.  ``rows``: {set: {solver: row}}."""
+    with each set's failure share.  ``rows``: {set: {solver: row}}.
+
+    Drawn at 7.2 in (:data:`DOUBLE`): the solvers' names and a 20-decade log axis need the
+    full width of the page."""
     sets = list(rows)
     names = list(rows[sets[0]])
     lo, hi = SOLVER_ERROR_RANGE
-    with plt.style.context(STYLE):
-        fig, ax = plt.subplots(figsize=(7.0, 0.32 * len(names) + 1.3), layout="constrained")
+    with plt.style.context(drawing_style()):
+        fig, ax = plt.subplots(figsize=(DOUBLE, 0.34 * len(names) + 1.4), layout="constrained")
         for k, name in enumerate(names):
             for j, s in enumerate(sets):
                 r = rows[s][name]
@@ -315,7 +431,7 @@ def solvers_in_use(rows):
                 ax.plot(v[2], y, ">" if values[2] > hi else "x", color=colour, markersize=4,
                         label=f"{s}: max" if k == 0 else None)
                 if r["failures_pct"] > 0:
-                    ax.annotate(f"{r['failures_pct']:.1f} % fail", (hi, y), xytext=(6, 0), fontsize=5.5,
+                    ax.annotate(f"{r['failures_pct']:.1f} % fail", (hi, y), xytext=(6, 0),
                                 textcoords="offset points", va="center", color=colour)
         ax.axvline(0.5, color="black", linewidth=0.6)
         ax.axvline(1.0, color="black", linewidth=0.6, linestyle=":")
@@ -325,9 +441,9 @@ def solvers_in_use(rows):
         ax.set_xticks([10.0 ** k for k in range(-2, 19, 4)])
         ax.xaxis.set_minor_locator(mticker.NullLocator())
         ax.axvspan(hi, hi * 1e4, color="0.95", zorder=0)
-        ax.set_yticks(range(len(names)), names, fontsize=6.5)
+        ax.set_yticks(range(len(names)), names)
         ax.set_ylim(len(names) - 0.5, -0.5)
         ax.set_xlabel(r"error $|t - t^*|$ in ulps of $t^*$ (lines: 0.5 and 1 ulp; clipped to the axis, "
                       r"$\triangleright$ beyond it)")
-        fig.legend(loc="outside lower center", fontsize=5.5, ncol=3)
+        fig.legend(loc="outside lower center", ncol=3)
     return fig
