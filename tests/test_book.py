@@ -88,7 +88,7 @@ def test_the_static_check_passes(book):
 
 @needs_book
 @pytest.mark.skipif(check.find_chromium() is None,
-                    reason="Debian's chromium is not installed (make book-check installs it)")
+                    reason="Debian's chromium is not installed (make book-check says how to install it)")
 def test_the_pages_in_headless_chromium(book, tmp_path):
     html, _ = book
     assert check.browser_problems(html, tmp_path) == []
@@ -188,7 +188,13 @@ def test_the_makefile_builds_and_checks_the_book():
         return done.stdout
     assert "book/build.py build/book" in would_run("book")
     checking = would_run("book-check")
-    assert "book/check.py --html build/book/html" in checking and "apt-get install -y chromium" in checking
+    assert "book/check.py --html build/book/html" in checking
+    # without a browser it says how to install one and stops; it installs nothing unasked
+    assert "apt-get install --no-install-recommends chromium" in checking and "exit 1" in checking
+    assert "apt-get update" not in checking and "apt-get install -y" not in checking
+    missing = subprocess.run(["make", "book-check", "CHROMIUM=no-such-browser", "-o", "build/book/.built"],
+                             cwd=ROOT, capture_output=True, text=True)
+    assert missing.returncode != 0 and "no no-such-browser here" in missing.stderr, missing.stderr
     # The lock (installed by $(STAMP)) carries the book's packages, so `make book` needs no other step.
     assert "sphinx==" in (ROOT / "requirements.lock").read_text().lower()
 

@@ -92,3 +92,34 @@ def test_license_and_citation():
     assert "cff-version: 1.2.0" in cff and f"version: {project['version']}" in cff
     assert "Fridenfalk" in cff and "A Solution to Inverse Interpolation in Computer Graphics" in cff
     assert "CITATION.cff" in (ROOT / "README.md").read_text()
+
+
+#: Ignored paths that no make target creates (kept out of the clean check).
+NOT_MADE_BY_MAKE = {"/.whl/", "/.gl/"}
+
+
+def test_make_clean_removes_what_make_made(tmp_path):
+    """Every path .gitignore names (what the targets leave: .venv, build/, caches, mutants/,
+    pchip.egg-info, __pycache__, notebook checkpoints) is gone after `make clean`; the
+    tracked files stay."""
+    made = []
+    for pattern in (ROOT / ".gitignore").read_text().split():
+        if pattern in NOT_MADE_BY_MAKE:
+            continue
+        name = pattern.strip("/").replace("*", "pchip")
+        for where in (tmp_path / name, tmp_path / "pchip" / "study" / name):
+            (where / "inside").mkdir(parents=True)
+            made.append(where)
+        if name in ("__pycache__", ".ipynb_checkpoints"):
+            continue
+        made.pop()                                   # the others are top-level only
+        (tmp_path / "pchip" / "study" / name / "inside").rmdir()
+        (tmp_path / "pchip" / "study" / name).rmdir()
+    (tmp_path / ".ruff_cache" / "x").mkdir(parents=True)
+    made.append(tmp_path / ".ruff_cache")
+    (tmp_path / "Makefile").write_text((ROOT / "Makefile").read_text())
+    (tmp_path / "pchip" / "study" / "kept.py").write_text("")
+    out = subprocess.run(["make", "clean"], cwd=tmp_path, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert [str(p.relative_to(tmp_path)) for p in made if p.exists()] == []
+    assert (tmp_path / "pchip" / "study" / "kept.py").exists() and (tmp_path / "Makefile").exists()
