@@ -149,6 +149,9 @@ def keyframes_from(name_or_path):
     (``"flythrough"``), so the examples work from any directory."""
     if str(name_or_path) in EXAMPLES and not Path(name_or_path).exists():
         return example_keyframes(str(name_or_path))
+    if not Path(name_or_path).exists():
+        raise ValueError(f"cannot read {name_or_path}: no such file, nor a shipped example "
+                         f"({', '.join(EXAMPLES)})")
     return load_keyframes(name_or_path)
 
 

@@ -76,10 +76,24 @@ def positive_float(text):
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
+        value = math.nan                      # not a number: the same message as for 0 or inf
     if not (math.isfinite(value) and value > 0):
         raise argparse.ArgumentTypeError(f"expected a positive finite number, got {text!r}")
     return value
+
+
+def mpl_style(text):
+    """An argparse type: a Matplotlib style drawn on top of the project's, a style name
+    (``ggplot``) or the path of a readable .mplstyle file."""
+    try:
+        from .study.figures import check_style
+    except ModuleNotFoundError as exc:
+        raise argparse.ArgumentTypeError(f"--style needs the study extra (module {exc.name} is missing): "
+                                         "pip install \"pchip[study]\"") from None
+    try:
+        return check_style(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 # --- commands ------------------------------------------------------------------
@@ -97,7 +111,7 @@ def _reproduce(args):
 
 def _render(args):
     from .study import render
-    written = render.render(args.source, args.out)
+    written = render.render(args.source, args.out, style=args.style)
     for path in written:
         print(path)
     if not written:
@@ -112,8 +126,9 @@ def _report(args):
 
 
 def _figures(args):
-    from .study import reproduce
-    written = reproduce.figures_only(args.out)
+    from .study import figures, reproduce
+    with figures.extra_style(args.style):
+        written = reproduce.figures_only(args.out)
     for path in written:
         print(path)
     if not written:
@@ -162,9 +177,11 @@ def _camera(args):
     # none replaces its file unless all were written; the terminal gets the frames last.
     files = [(args.output, ".csv", lambda tmp: tmp.write_text(text))] if args.output else []
     if args.plot:
-        fig = camera_figures.plot(path, args.fps)
-        files += [(args.plot, ".png", lambda tmp: figures.draw_into(fig, tmp, "png")),
-                  (args.plot.with_suffix(".pdf"), ".pdf", lambda tmp: figures.draw_into(fig, tmp, "pdf"))]
+        with figures.extra_style(args.style):
+            fig = camera_figures.plot(path, args.fps)
+        files += [(args.plot, ".png", lambda tmp: figures.draw_into(fig, tmp, "png", style=args.style)),
+                  (args.plot.with_suffix(".pdf"), ".pdf",
+                   lambda tmp: figures.draw_into(fig, tmp, "pdf", style=args.style))]
     if args.animate:
         files.append((args.animate, ".gif", lambda tmp: camera_figures.animate(path, args.fps, tmp, atomic=False)))
     with publish.all_or_nothing([f[0] for f in files], [f[1] for f in files]) as temporaries:
@@ -273,25 +290,36 @@ def _out_option(parser, what):
     parser.add_argument("--out", metavar="DIR", type=Path, help=f"{what} (default: the current directory)")
 
 
+def _style_option(parser, what):
+    parser.add_argument("--style", metavar="STYLE", type=mpl_style,
+                        help=f"draw {what} in the Matplotlib style STYLE, on top of the project's: a style name "
+                             "(e.g. ggplot) or the path of a .mplstyle file (default: the project style alone, "
+                             "as committed)")
+
+
 def build_parser(prog=None):
+    from .study.durations import stated         # package data only: the measured times the help states
     prog = prog or _program_name()
     parser = argparse.ArgumentParser(prog=prog, description=DESCRIPTION, epilog=EPILOG.format(prog=prog),
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"pchip {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", title="commands")
+    parser.subcommands = sub.choices        # name -> parser: main() reports an error with its command's usage
 
-    p = sub.add_parser("reproduce", help="every experiment of Section III and every figure (--quick: a few minutes)",
+    p = sub.add_parser("reproduce", help=f"every experiment of Section III and every figure "
+                                         f"({stated('make reproduce')}; --quick: {stated('make quick')})",
                        description="Run the Section III experiments (root selection, robustness, "
                                    "hypotheses, error split, timing) and draw every figure.")
     p.add_argument("--quick", action="store_true",
-                   help="smaller samples (1e5-1e6 cases, 1e7 timed calls): a few minutes (3 on 2 cores); "
+                   help=f"smaller samples (1e5-1e6 cases, 1e7 timed calls): {stated('make quick')}; "
                         "written to build/quick unless --out is given")
     _out_option(p, "write DIR/results and DIR/figures")
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.add_argument("--only", metavar="ARTEFACT", type=_artefact_name,
                    help="recompute one artefact (" + ", ".join(_ARTEFACTS) + "), keep the others in "
                         "OUT/results as they are, and render again what reads it; 'exhaustive': run the "
-                        "exhaustive float32 campaign, every run of `exhaustive` (hours on 2 cores; shards kept "
+                        f"exhaustive float32 campaign, every run of `exhaustive` ({stated('make exhaustive')}; "
+                        "shards kept "
                         "in OUT/build/exhaustive)")
     p.add_argument("--list", action="store_true", help="print the steps (what each reads and writes) and exit")
     p.set_defaults(func=_reproduce)
@@ -299,12 +327,13 @@ def build_parser(prog=None):
     p = sub.add_parser("render", help="every figure, REPORT.md, machine.md and README's block from the results",
                        description="Render every committed figure, results/REPORT.md, results/machine.md and "
                                    "README.md's generated block from the JSON and NPZ files in SOURCE/results, "
-                                   "without rerunning any experiment (under a minute). A figure within its "
+                                   f"without rerunning any experiment ({stated('render')}). A figure within its "
                                    "tolerance of the one already in OUT is kept.")
     p.add_argument("--from", dest="source", metavar="SOURCE", type=Path,
                    help="read SOURCE/results and SOURCE/README.md (default: the current directory)")
     p.add_argument("--out", metavar="DIR", type=Path,
                    help="write DIR/results, DIR/figures and DIR/README.md (default: SOURCE)")
+    _style_option(p, "every figure")
     p.set_defaults(func=_render)
 
     p = sub.add_parser("report", help="rewrite REPORT.md and machine.md from the JSON results",
@@ -316,10 +345,11 @@ def build_parser(prog=None):
     p = sub.add_parser("figures", help="draw Figures 1-6 only (PNG and PDF)",
                        description="Draw fig1..fig6 as .png and .pdf into OUT/figures.")
     _out_option(p, "write DIR/figures")
+    _style_option(p, "the figures")
     p.set_defaults(func=_figures)
 
     p = sub.add_parser("verify", help="regenerate everything and compare with the committed results",
-                       description="Regenerate the full results (about 10 minutes) and compare every "
+                       description="Regenerate the full results (every step of reproduce) and compare every "
                                    "committed number exactly and every figure within a tolerance; the "
                                    "machine and timing files are listed, not compared. Exits 1 on any "
                                    "difference.")
@@ -368,6 +398,7 @@ def build_parser(prog=None):
                         "in time (units per second), from the curves' derivatives")
     p.add_argument("--plot", metavar="PATH.png", type=output_file(".png"),
                    help="also draw the path, time warp and zoom speed (PATH.png and PATH.pdf)")
+    _style_option(p, "--plot's figure")
     p.add_argument("--animate", metavar="ZOOM.gif", type=output_file(".gif"),
                    help="also write a GIF of the zoom (scale channel)")
     p.set_defaults(func=_camera)
@@ -413,10 +444,11 @@ def build_parser(prog=None):
                                    "unless --scheduler names a cluster.  Finished shards are kept in "
                                    "OUT/exhaustive_shards/WORKLOAD-BACKEND and not recomputed when the command "
                                    "is run again; the result is that run's entry of OUT/exhaustive.json (other "
-                                   "runs there are kept).  Measured here, on 2 cores beside other work: "
-                                   "segments through numpy 16 minutes, ease through numpy 4 minutes, segments "
-                                   "through jax 20 minutes, ease through jax 11 minutes (results/machine.md gives "
-                                   "each finished run's time).")
+                                   "runs there are kept).  The committed runs took: segments through numpy "
+                                   f"{stated('exhaustive segments numpy')}, ease through numpy "
+                                   f"{stated('exhaustive ease numpy')}, segments through jax "
+                                   f"{stated('exhaustive segments jax')}, ease through jax "
+                                   f"{stated('exhaustive ease jax')}.")
     p.add_argument("--workload", choices=("segments", "ease"), default="segments",
                    help="what to check: 'segments' (the committed PCHIP segments, default) or 'ease' (CSS's "
                         "ease, every float32 x in [0, 1])")
@@ -457,7 +489,11 @@ def main(argv=None):
         previous = signal.signal(signal.SIGINT, _on_interrupt)
     try:
         parser = build_parser()
-        args = parser.parse_args(argv)
+        args, extra = parser.parse_known_args(argv)
+        if extra:
+            # argparse reports a subcommand's unknown option with the top-level usage; the
+            # subcommand's own usage is the one that helps
+            parser.subcommands.get(args.command, parser).error("unrecognized arguments: " + " ".join(extra))
         if args.command is None:
             parser.print_help()
             return 2

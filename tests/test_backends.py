@@ -26,6 +26,11 @@ from pchip._core.backends.jax import BACKEND, BACKEND32
 
 numba = pytest.importorskip("numba")
 
+# The primitives are fed every special value (inf, NaN, subnormals, the largest double), raw: the
+# public entry points run them under np.errstate, these tests do not, and NumPy's overflow and
+# division warnings are expected here (the results are compared bit for bit instead).
+pytestmark = pytest.mark.filterwarnings("ignore:.*encountered in:RuntimeWarning")
+
 F64 = np.array([0.0, -0.0, 5e-324, -5e-324, 1e-310, 2.2250738585072014e-308, 1e-300, 0.5, 1.0, 1.5, 3.0,
                 -2.5, 1e300, 1.7976931348623157e308, np.inf, -np.inf, np.nan])
 F32 = np.array([0.0, -0.0, 1e-45, -1e-45, 1e-40, 1.1754944e-38, 1e-30, 0.5, 1.0, 1.5, 3.0, -2.5, 1e30,

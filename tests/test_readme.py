@@ -41,11 +41,13 @@ def test_the_readme_is_short_and_leads_with_usage():
     text = (ROOT / "README.md").read_text()
     assert len(text.splitlines()) <= 250
     headings = [line for line in text.splitlines() if line.startswith("## ")]
-    assert headings[:3] == ["## Five lines", "## Prerequisites", "## Quick start"]
+    assert headings[:3] == ["## Install", "## Five lines", "## Quick start"]
+    install = text[text.index("## Install"):text.index("## Five lines")]
+    assert "`make`" in install and "`pip install .`" in install and "environment.yml" in install
     quick = text[text.index("## Quick start"):text.index("## What reproduces")]
     order = [quick.index(f"make {t}") for t in ("quick", "book", "test", "reproduce", "help")]
     assert order == sorted(order)
-    assert "build/quick/results/REPORT.md" in quick and ".venv/bin/python -m pchip" in quick
+    assert "build/quick/results/REPORT.md" in quick and ".venv/bin/python -m pchip" in install
     assert "g++" in text
 
 

@@ -49,6 +49,11 @@ CASES = {
     "a file name too long": lambda d: ("camera", "flythrough", "-o", str(d / ("x" * 300 + ".csv"))),
     "figures into a dangling link": lambda d: (os.symlink(d / "gone", d / "link") or "figures",
                                                "--out", str(d / "link")),
+    "camera with a name that is neither a file nor an example": lambda d: ("camera", "nosuch"),
+    "render with an unknown option": lambda d: ("render", "--bogus"),
+    "camera with an unknown argument": lambda d: ("camera", "flythrough", "extra"),
+    "fps 0": lambda d: ("camera", "flythrough", "--fps", "0"),
+    "fps abc": lambda d: ("camera", "flythrough", "--fps", "abc"),
 }
 
 #: What the one-line error of some refusals must say: the user's path, never a temporary name.
@@ -61,7 +66,17 @@ SAYS = {
     "a boolean key time": "keyframe 0 time must be a number, got the boolean true",
     "a file name too long": "name too long",
     "figures into a dangling link": "cannot create the folder {d}/link: it is a symbolic link to nowhere",
+    "camera with a name that is neither a file nor an example": "cannot read nosuch: no such file, nor a shipped "
+                                                                "example (flythrough, zoom_1e-16_to_1e26)",
+    "render with an unknown option": "python -m pchip render: error: unrecognized arguments: --bogus",
+    "camera with an unknown argument": "python -m pchip camera: error: unrecognized arguments: extra",
+    "fps 0": "argument --fps: expected a positive finite number, got '0'",
+    "fps abc": "argument --fps: expected a positive finite number, got 'abc'",
 }
+
+#: Refusals whose usage line must be the subcommand's own, not the top-level one.
+USAGE = {"render with an unknown option": "usage: python -m pchip render ",
+         "camera with an unknown argument": "usage: python -m pchip camera "}
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
@@ -84,6 +99,8 @@ def test_a_refusal_is_one_line(tmp_path, name):
     if name in SAYS:
         assert SAYS[name].format(d=work) in out.stderr, out.stderr
         assert ".tmp" not in out.stderr
+    if name in USAGE:
+        assert lines[0].startswith(USAGE[name]), out.stderr
 
 
 def test_every_command_creates_the_folders_of_its_outputs(tmp_path):

@@ -34,6 +34,7 @@ reproduce          ``python -m pchip reproduce``: the computing steps, then the 
 compare            numbers exactly and figures within a tolerance, against committed results
 verify             ``python -m pchip verify``: a fresh run compared with the committed one
 platform_record    what machine a run was made on
+durations          how long the commands take: the one file of measured times (data/durations.json)
 paths              where a run writes (OUT/results, OUT/figures, OUT/README.md)
 publish            atomic file writes, used for every file written
 

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
 
-from . import artefacts, paths, publish, verdicts
+from . import artefacts, durations, paths, publish, verdicts
 from .publish import publish_tree, write_text
 
 __all__ = ["Step", "StepRun", "STEPS", "CAMERA_EXAMPLES", "render", "render_text", "render_readme", "readme_text",
@@ -133,21 +133,25 @@ def _load_all(results_dir):
         raise ValueError(f"{results_dir} holds malformed results ({exc}): rerun `python -m pchip reproduce`") from None
 
 
-def _run_step(index, source, target):
-    return [str(p) for p in STEPS[index].run(Path(source), Path(target), None, False)]
+def _run_step(index, source, target, style=None):
+    from .figures import extra_style
+    with extra_style(style):               # in this process: a worker does not share the parent's state
+        return [str(p) for p in STEPS[index].run(Path(source), Path(target), None, False)]
 
 
-def run_steps(steps, source, target, parallel=True):
-    """Run ``steps`` (of :data:`STEPS`), reading ``source`` and writing under ``target``; the paths written."""
+def run_steps(steps, source, target, parallel=True, style=None):
+    """Run ``steps`` (of :data:`STEPS`), reading ``source`` and writing under ``target``; the paths written.
+    ``style``: a Matplotlib style (name or .mplstyle path) drawn on top of the project's, passed to
+    every step's process (None: the project style alone)."""
     indices = [STEPS.index(s) for s in steps]
     for folder in (paths.results(target), paths.figures(target)):
         folder.mkdir(parents=True, exist_ok=True)
     workers = min(len(indices), os.cpu_count() or 1)
     if not parallel or workers < 2:
-        return [Path(p) for i in indices for p in _run_step(i, source, target)]
+        return [Path(p) for i in indices for p in _run_step(i, source, target, style)]
     # spawned, not forked: the parent may run JAX's threads, which a fork would copy mid-flight
     with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        futures = [pool.submit(_run_step, i, str(source), str(target)) for i in indices]
+        futures = [pool.submit(_run_step, i, str(source), str(target), style) for i in indices]
         return [Path(p) for f in futures for p in f.result()]
 
 
@@ -170,8 +174,9 @@ def readme_text(results_dir, readme, required=False):
         text = readme.read_text()
     except UnicodeDecodeError:
         raise ValueError(f"{readme} is not UTF-8 text") from None
-    return report.replace_block(text, "results", report.readme_summary(results, verdicts.portable(results)),
+    text = report.replace_block(text, "results", report.readme_summary(results, verdicts.portable(results)),
                                 source=readme)
+    return report.replace_block(text, durations.README_BLOCK, durations.readme_table(), source=readme)
 
 
 def stage_readme(results_dir, readme, stage, out):
@@ -217,17 +222,22 @@ def stage_in(out, prefix):
         raise OSError(exc.errno, exc.strerror, str(out)) from None
 
 
-def render(source=None, out=None, progress=False):
+def render(source=None, out=None, progress=False, style=None):
     """Every figure, REPORT.md, machine.md and README's block, from SOURCE/results (default the current
     directory) into OUT (default SOURCE), all or nothing; returns the paths written.  Nothing is
-    recomputed, and results that cannot be rendered are refused before anything is drawn."""
+    recomputed, and results that cannot be rendered are refused before anything is drawn.
+    ``style``: a Matplotlib style drawn on top of the project's (see
+    :func:`pchip.study.figures.extra_style`); None, the default, draws the committed figures."""
     source = Path(paths.DEFAULT_OUT if source is None else source)
     out = source if out is None else Path(out)
     check_inputs(source)
+    if style is not None:
+        from .figures import check_style
+        style = check_style(style)          # refused before anything is drawn
     out.mkdir(parents=True, exist_ok=True)
     stage = stage_in(out, ".render-")
     try:
-        run_steps(STEPS, source, stage)
+        run_steps(STEPS, source, stage, style=style)
         stage_readme(paths.results(source), paths.readme(source), stage, out)
         return publish_tree(stage, out)
     finally:

@@ -9,7 +9,7 @@ rendered from those files alone by the steps of :mod:`pchip.study.render`
 machine.md), and after a full run README's generated block.
 ``--only ARTEFACT`` recomputes one artefact, keeps the others as they are
 and renders again what reads it; ``--only exhaustive`` runs the exhaustive
-float32 campaign (hours; ``make exhaustive``), which a run without ``--only``
+float32 campaign (``make exhaustive``), which a run without ``--only``
 keeps as it is.
 
 Seeds are fixed and the portable artefacts are the same on every machine.
@@ -69,7 +69,7 @@ def steps_table():
     """The steps as text: name, inputs, outputs (``python -m pchip reproduce --list``)."""
     lines = []
     for step in STEPS:
-        kind = {"campaign": "campaign: `reproduce --only exhaustive` (make exhaustive), hours; a plain "
+        kind = {"campaign": "campaign: `reproduce --only exhaustive` (make exhaustive); a plain "
                             "reproduce keeps its result"}.get(step.kind, step.kind)
         lines.append(f"{step.name} ({kind})")
         lines.append("  reads:  " + (", ".join(step.inputs) or "the library and the seed"))

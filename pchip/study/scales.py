@@ -1,4 +1,4 @@
-"""The study's sample sizes and its one seed: the paper's scale, and a quick run (< 90 s on 2 cores)."""
+"""The study's sample sizes and its one seed: the paper's scale, and a quick run (``reproduce --quick``)."""
 from __future__ import annotations
 
 __all__ = ["SCALES", "SEED", "check_scale"]

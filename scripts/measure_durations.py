@@ -1,0 +1,112 @@
+"""Measure the commands whose times the repository states, into pchip/study/data/durations.json.
+
+Clones the repository (its committed HEAD) into a temporary folder and runs each
+command there in turn, in the order README's quick start gives them (so the
+first one pays for the set-up, as a newcomer's does), timing each with a
+monotonic clock; the exhaustive runs' times are read from results/exhaustive.json
+(the runs take hours; `make exhaustive` is not rerun here).  Other measurements
+already in the file are kept unless measured again (``--only``).  Run it on a
+quiet machine: the times are the machine's, and the file says which machine.
+
+    .venv/bin/python scripts/measure_durations.py                 # everything (about 40 min on 2 cores)
+    .venv/bin/python scripts/measure_durations.py --only render   # one command
+"""
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+FILE = ROOT / "pchip" / "study" / "data" / "durations.json"
+
+#: name -> the command, in the order they are run (each after the ones above it, in one clone).
+COMMANDS = {
+    "set-up": "make .venv/.installed-stamp",
+    "make quick": "make quick",
+    "make book": "make book",
+    "make check": "make check",
+    "make test": "make test",
+    "render": ".venv/bin/python -m pchip render",
+    "make reproduce": "make reproduce",
+}
+EXHAUSTIVE = {"exhaustive segments numpy": "segments-numpy", "exhaustive ease numpy": "ease-numpy",
+              "exhaustive segments jax": "segments-jax", "exhaustive ease jax": "ease-jax"}
+
+
+def machine():
+    model = "unknown CPU"
+    for line in Path("/proc/cpuinfo").read_text().splitlines() if Path("/proc/cpuinfo").exists() else ():
+        if line.startswith("model name"):
+            model = line.split(":", 1)[1].strip()
+            break
+    return model, os.cpu_count()
+
+
+def measure(names, clone):
+    model, cores = machine()
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=clone, capture_output=True,
+                            text=True, check=True).stdout.strip()
+    today = datetime.datetime.now(datetime.timezone.utc).date().isoformat()
+    out = {}
+    for name, command in COMMANDS.items():
+        if name not in names:
+            continue
+        print(f"{name}: {command}", file=sys.stderr, flush=True)
+        began = time.monotonic()
+        done = subprocess.run(command, shell=True, cwd=clone, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                              text=True)
+        took = time.monotonic() - began
+        if done.returncode != 0:
+            sys.exit(f"{command} failed (exit {done.returncode}) after {took:.0f} s: {done.stderr[-2000:]}")
+        print(f"  {took:.1f} s", file=sys.stderr, flush=True)
+        out[name] = {"command": command, "seconds": round(took, 1), "how": f"fresh clone at {commit}",
+                     "machine": model, "cores": cores, "date": today}
+    return out
+
+
+def exhaustive_runs(names):
+    runs = json.loads((ROOT / "results" / "exhaustive.json").read_text())["runs"]
+    commit, date = subprocess.run(["git", "log", "-1", "--format=%h %cs", "--", "results/exhaustive.json"],
+                                  cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
+    model, cores = machine()
+    out = {}
+    for name, key in EXHAUSTIVE.items():
+        if name in names:
+            run = runs[key]
+            workload, backend = key.split("-")
+            out[name] = {"command": f"python -m pchip exhaustive --workload {workload} --backend {backend}",
+                         "seconds": run["wall_seconds_this_run"],
+                         "how": f"results/exhaustive.json ({run['engine']}, committed at {commit})",
+                         "machine": model, "cores": cores, "date": date}
+    return out
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    every = [*COMMANDS, *EXHAUSTIVE]
+    parser.add_argument("--only", nargs="+", choices=every, metavar="NAME",
+                        help="measure these only (" + ", ".join(every) + "); keep the file's other entries")
+    parser.add_argument("--out", type=Path, default=FILE, help="the file to write (default: the package's)")
+    args = parser.parse_args(argv)
+    names = set(args.only or every)
+    kept = json.loads(args.out.read_text())["measurements"] if args.out.exists() else {}
+    with tempfile.TemporaryDirectory(prefix="pchip-durations-") as tmp:
+        clone = Path(tmp) / "pchip"
+        subprocess.run(["git", "clone", "--quiet", str(ROOT), str(clone)], check=True)
+        new = {**exhaustive_runs(names), **measure(names, clone)}
+    merged = {name: new.get(name, kept.get(name)) for name in every if name in new or name in kept}
+    args.out.write_text(json.dumps({"about": "wall-clock times of the repository's commands; written by "
+                                             "scripts/measure_durations.py (pchip.study.durations reads it)",
+                                    "measurements": merged}, indent=1) + "\n")
+    print(f"wrote {args.out}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
