@@ -1,14 +1,13 @@
 """Measure the commands whose times the repository states, into pchip/study/data/durations.json.
 
 Clones the repository (its committed HEAD) into a temporary folder and runs each
-command there in turn, in the order README's quick start gives them (so the
-first one pays for the set-up, as a newcomer's does), timing each with a
-monotonic clock; the exhaustive runs' times are read from results/exhaustive.json
+command there in turn (the set-up first, then README's quick start, the test
+lanes last), timing each with a monotonic clock; the exhaustive runs' times are read from results/exhaustive.json
 (the runs take hours; `make exhaustive` is not rerun here).  Other measurements
 already in the file are kept unless measured again (``--only``).  Run it on a
 quiet machine: the times are the machine's, and the file says which machine.
 
-    .venv/bin/python scripts/measure_durations.py                 # everything (about 40 min on 2 cores)
+    .venv/bin/python scripts/measure_durations.py                 # everything
     .venv/bin/python scripts/measure_durations.py --only render   # one command
 """
 from __future__ import annotations
@@ -27,15 +26,18 @@ ROOT = Path(__file__).resolve().parents[1]
 FILE = ROOT / "pchip" / "study" / "data" / "durations.json"
 
 #: name -> the command, in the order they are run (each after the ones above it, in one clone).
+#: The test lanes come last: their tests check that every time the help states is in the file, so
+#: the clone's file gets the measurements made so far (and its README their block) before them.
 COMMANDS = {
     "set-up": "make .venv/.installed-stamp",
     "make quick": "make quick",
     "make book": "make book",
-    "make check": "make check",
-    "make test": "make test",
     "render": ".venv/bin/python -m pchip render",
     "make reproduce": "make reproduce",
+    "make check": "make check",
+    "make test": "make test",
 }
+TESTS = ("make check", "make test")
 EXHAUSTIVE = {"exhaustive segments numpy": "segments-numpy", "exhaustive ease numpy": "ease-numpy",
               "exhaustive segments jax": "segments-jax", "exhaustive ease jax": "ease-jax"}
 
@@ -49,7 +51,17 @@ def machine():
     return model, os.cpu_count()
 
 
-def measure(names, clone):
+def write(path, measured):
+    path.write_text(json.dumps({"about": "wall-clock times of the repository's commands; written by "
+                                         "scripts/measure_durations.py (pchip.study.durations reads it)",
+                                "measurements": measured}, indent=1) + "\n")
+
+
+def ordered(entries):
+    return {name: entries[name] for name in [*COMMANDS, *EXHAUSTIVE] if name in entries}
+
+
+def measure(names, clone, kept):
     model, cores = machine()
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=clone, capture_output=True,
                             text=True, check=True).stdout.strip()
@@ -58,6 +70,10 @@ def measure(names, clone):
     for name, command in COMMANDS.items():
         if name not in names:
             continue
+        if name in TESTS:
+            write(clone / FILE.relative_to(ROOT), ordered({**kept, **out}))
+            subprocess.run([".venv/bin/python", "-m", "pchip", "readme"], cwd=clone, check=True,
+                           capture_output=True)
         print(f"{name}: {command}", file=sys.stderr, flush=True)
         began = time.monotonic()
         done = subprocess.run(command, shell=True, cwd=clone, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
@@ -100,11 +116,9 @@ def main(argv=None):
     with tempfile.TemporaryDirectory(prefix="pchip-durations-") as tmp:
         clone = Path(tmp) / "pchip"
         subprocess.run(["git", "clone", "--quiet", str(ROOT), str(clone)], check=True)
-        new = {**exhaustive_runs(names), **measure(names, clone)}
-    merged = {name: new.get(name, kept.get(name)) for name in every if name in new or name in kept}
-    args.out.write_text(json.dumps({"about": "wall-clock times of the repository's commands; written by "
-                                             "scripts/measure_durations.py (pchip.study.durations reads it)",
-                                    "measurements": merged}, indent=1) + "\n")
+        kept = {**kept, **exhaustive_runs(names)}
+        kept = {**kept, **measure(names, clone, kept)}
+    write(args.out, ordered(kept))
     print(f"wrote {args.out}", file=sys.stderr)
 
 
