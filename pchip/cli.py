@@ -307,7 +307,7 @@ def build_parser(prog=None):
     parser.subcommands = sub.choices        # name -> parser: main() reports an error with its command's usage
 
     p = sub.add_parser("reproduce", help=f"every experiment of Section III and every figure "
-                                         f"({stated('make reproduce')}; --quick: {stated('make quick')})",
+                                         f"(--quick: {stated('make quick')})",
                        description="Run the Section III experiments (root selection, robustness, "
                                    "hypotheses, error split, timing) and draw every figure.")
     p.add_argument("--quick", action="store_true",

@@ -26,16 +26,17 @@ ROOT = Path(__file__).resolve().parents[1]
 FILE = ROOT / "pchip" / "study" / "data" / "durations.json"
 
 #: name -> the command, in the order they are run (each after the ones above it, in one clone).
-#: The test lanes come last: their tests check that every time the help states is in the file, so
-#: the clone's file gets the measurements made so far (and its README their block) before them.
+#: The test lanes run on the clone as committed but for its file of times: their tests check that every
+#: time the help states is in it, so it gets the measurements made so far (and README their block)
+#: first.  reproduce comes last: it rewrites the clone's machine results, which the tests read.
 COMMANDS = {
     "set-up": "make .venv/.installed-stamp",
     "make quick": "make quick",
     "make book": "make book",
     "render": ".venv/bin/python -m pchip render",
-    "make reproduce": "make reproduce",
     "make check": "make check",
     "make test": "make test",
+    "make reproduce": "make reproduce",
 }
 TESTS = ("make check", "make test")
 EXHAUSTIVE = {"exhaustive segments numpy": "segments-numpy", "exhaustive ease numpy": "ease-numpy",
@@ -49,6 +50,10 @@ def machine():
             model = line.split(":", 1)[1].strip()
             break
     return model, os.cpu_count()
+
+
+class Failed(Exception):
+    """A command failed: its message, and the measurements made before it."""
 
 
 def write(path, measured):
@@ -75,12 +80,15 @@ def measure(names, clone, kept):
             subprocess.run([".venv/bin/python", "-m", "pchip", "readme"], cwd=clone, check=True,
                            capture_output=True)
         print(f"{name}: {command}", file=sys.stderr, flush=True)
+        log = clone / "build" / f"measure {name}.log"
+        log.parent.mkdir(exist_ok=True)
         began = time.monotonic()
-        done = subprocess.run(command, shell=True, cwd=clone, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                              text=True)
+        with log.open("w") as output:
+            done = subprocess.run(command, shell=True, cwd=clone, stdout=output, stderr=subprocess.STDOUT)
         took = time.monotonic() - began
         if done.returncode != 0:
-            sys.exit(f"{command} failed (exit {done.returncode}) after {took:.0f} s: {done.stderr[-2000:]}")
+            raise Failed(f"{command} failed (exit {done.returncode}) after {took:.0f} s; its output ends:\n"
+                         + log.read_text()[-3000:], out)
         print(f"  {took:.1f} s", file=sys.stderr, flush=True)
         out[name] = {"command": command, "seconds": round(took, 1), "how": f"fresh clone at {commit}",
                      "machine": model, "cores": cores, "date": today}
@@ -110,14 +118,21 @@ def main(argv=None):
     parser.add_argument("--only", nargs="+", choices=every, metavar="NAME",
                         help="measure these only (" + ", ".join(every) + "); keep the file's other entries")
     parser.add_argument("--out", type=Path, default=FILE, help="the file to write (default: the package's)")
+    parser.add_argument("--keep", type=Path, metavar="DIR",
+                        help="clone into DIR (a new folder) and keep it, with each command's log in DIR/build")
     args = parser.parse_args(argv)
     names = set(args.only or every)
     kept = json.loads(args.out.read_text())["measurements"] if args.out.exists() else {}
     with tempfile.TemporaryDirectory(prefix="pchip-durations-") as tmp:
-        clone = Path(tmp) / "pchip"
+        clone = args.keep or Path(tmp) / "pchip"
         subprocess.run(["git", "clone", "--quiet", str(ROOT), str(clone)], check=True)
         kept = {**kept, **exhaustive_runs(names)}
-        kept = {**kept, **measure(names, clone, kept)}
+        try:
+            kept = {**kept, **measure(names, clone, kept)}
+        except Failed as failed:
+            message, made = failed.args
+            write(args.out, ordered({**kept, **made}))         # what was measured before it stays
+            sys.exit(message)
     write(args.out, ordered(kept))
     print(f"wrote {args.out}", file=sys.stderr)
 

@@ -124,6 +124,8 @@ def extra_style(style):
         yield
     finally:
         _EXTRA_STYLES.pop()
+
+
 RULES = (("regular", "Regular"), ("harmonic", "Harmonic"), ("monotone", "Harmonic and monotonic"))
 COLOURS = ("#1f5fa8", "#c0392b")
 
