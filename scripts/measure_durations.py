@@ -74,6 +74,8 @@ def measure(names, clone, kept):
     out = {}
     for name, command in COMMANDS.items():
         if name not in names:
+            if name == "set-up":              # not measured again, but the commands after it need it
+                subprocess.run(command, shell=True, cwd=clone, check=True, capture_output=True)
             continue
         if name in TESTS:
             write(clone / FILE.relative_to(ROOT), ordered({**kept, **out}))

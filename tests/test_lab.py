@@ -193,9 +193,11 @@ async def _run_cells(lab, kernel_id, sources, timeout=120):
     ws = await websocket_connect(HTTPRequest(url, headers={"Authorization": f"token {lab.token}"}))
 
     async def reply_to(request):
+        # The reply comes on the shell channel, the outputs on iopub, in no fixed order between the
+        # two: the request is done when both its reply and iopub's "idle" for it have come.
         await ws.write_message(json.dumps(request))
-        errors, printed = [], []
-        while True:
+        errors, printed, reply, idle = [], [], None, False
+        while reply is None or not idle:
             text = await asyncio.wait_for(ws.read_message(), timeout)
             assert text is not None, "the kernel's websocket closed"
             msg = json.loads(text)
@@ -205,8 +207,11 @@ async def _run_cells(lab, kernel_id, sources, timeout=120):
                 errors.append(msg["content"])
             if msg["channel"] == "iopub" and msg["msg_type"] == "stream":
                 printed.append(msg["content"]["text"])
+            if msg["channel"] == "iopub" and msg["msg_type"] == "status":
+                idle = msg["content"]["execution_state"] == "idle"
             if msg["channel"] == "shell" and msg["msg_type"].endswith("_reply"):
-                return msg["content"], errors, "".join(printed)
+                reply = msg["content"]
+        return reply, errors, "".join(printed)
     try:
         info, _, _ = await reply_to(_message(session, "kernel_info_request", {}))
         assert info["status"] == "ok" and info["language_info"]["name"] == "python"
