@@ -10,7 +10,6 @@ import os
 import re
 import runpy
 import shutil
-import tomllib
 from pathlib import Path
 
 import nbformat
@@ -152,20 +151,8 @@ def test_the_book_is_offline_and_executes_every_notebook():
     assert "-W" in build.command(Path("out"))
 
 
-def test_the_book_extra_is_pinned_and_in_environment_yml():
-    from packaging.requirements import Requirement
-    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]
-    pins = {}
-    for line in (ROOT / "requirements.lock").read_text().splitlines():
-        if line.strip() and not line.startswith("#"):
-            name, _, version = line.partition("==")
-            pins[re.sub(r"[-_.]+", "-", name.strip().lower())] = version.strip()
-    for spec in extras["book"]:
-        req = Requirement(spec)
-        name = re.sub(r"[-_.]+", "-", req.name.lower())
-        assert name in pins, f"{name} is not in requirements.lock"
-        assert req.specifier.contains(pins[name]), f"{name}=={pins[name]} is outside {req.specifier}"
-    # environment.yml installs the lock (tests/test_setup.py), which holds the book's packages
+def test_environment_yml_installs_the_lock_which_holds_the_book():
+    # the lock holds every extra, the book's too (tests/test_setup.py), and environment.yml installs it
     assert "-r requirements.lock" in (ROOT / "environment.yml").read_text()
 
 

@@ -13,7 +13,6 @@ import asyncio
 import importlib.util
 import json
 import os
-import re
 import secrets
 import shlex
 import shutil
@@ -21,7 +20,6 @@ import socket
 import subprocess
 import sys
 import time
-import tomllib
 import urllib.error
 import urllib.request
 import uuid
@@ -82,21 +80,6 @@ def test_the_notebooks_name_the_project_kernel():
         spec = nbformat.read(path, as_version=4).metadata.get("kernelspec", {})
         assert (spec.get("name"), spec.get("display_name"), spec.get("language")) == (name, display, "python"), \
             f"{path.name}: kernelspec {spec}"
-
-
-def test_the_lock_pins_jupyterlab_within_the_lab_extra():
-    from packaging.requirements import Requirement
-    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]
-    pins = {}
-    for line in (ROOT / "requirements.lock").read_text().splitlines():
-        if line.strip() and not line.startswith("#"):
-            name, _, version = line.partition("==")
-            pins[re.sub(r"[-_.]+", "-", name.strip().lower())] = version.strip()
-    for spec in extras["lab"]:
-        req = Requirement(spec)
-        name = re.sub(r"[-_.]+", "-", req.name.lower())
-        assert name in pins and req.specifier.contains(pins[name]), f"{name} ({req.specifier}) is not pinned in the lock"
-    assert '".[study,test,book,lab]"' in (ROOT / "Makefile").read_text()   # `make lock` resolves it too
 
 
 # --- the server -------------------------------------------------------------------------------

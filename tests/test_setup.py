@@ -1,5 +1,6 @@
 """The two installation routes name the same packages and versions."""
 import os
+import re
 import subprocess
 import sys
 import tomllib
@@ -67,6 +68,8 @@ def test_the_readme_quick_start_runs_the_two_commands():
 
 
 def test_the_lock_file_pins_every_dependency_within_its_range():
+    """Every dependency and every extra (study, test, book, lab, ...) is pinned in the lock within its
+    range, and `make lock` resolves them all."""
     from packaging.requirements import Requirement
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     extras = project["optional-dependencies"]
@@ -75,13 +78,18 @@ def test_the_lock_file_pins_every_dependency_within_its_range():
         if line.strip() and not line.startswith("#"):
             name, _, version = line.partition("==")
             assert version, f"requirements.lock: {line!r} is not an exact pin"
-            pins[name.strip().lower().replace("_", "-")] = version.strip()
-    for spec in project["dependencies"] + extras["study"] + extras["test"]:
+            pins[re.sub(r"[-_.]+", "-", name.strip().lower())] = version.strip()
+    for spec in project["dependencies"] + [spec for extra in extras.values() for spec in extra]:
         req = Requirement(spec)
-        name = req.name.lower().replace("_", "-")
+        name = re.sub(r"[-_.]+", "-", req.name.lower())
         assert name in pins, f"{name} is not in requirements.lock"
         assert req.specifier.contains(pins[name], prereleases=True), f"{name}=={pins[name]} is outside {req.specifier}"
-    assert "-r requirements.lock" in (ROOT / "Makefile").read_text()
+    makefile = (ROOT / "Makefile").read_text()
+    assert "-r requirements.lock" in makefile
+    resolved = re.search(r'install .*"\.\[([a-z,]+)\]"', makefile.split("\nlock:")[1]).group(1).split(",")
+    covered = {spec for name in resolved for spec in extras[name]}
+    for name, specs in extras.items():           # jax and symbolic are within study
+        assert set(specs) <= covered, f"`make lock` resolves {resolved}, which leave out the {name} extra"
 
 
 def test_license_and_citation():
