@@ -88,8 +88,8 @@ def mpl_style(text):
     try:
         from .study.figures import check_style
     except ModuleNotFoundError as exc:
-        raise argparse.ArgumentTypeError(f"--style needs the study extra (module {exc.name} is missing): "
-                                         "pip install \"pchip[study]\"") from None
+        raise argparse.ArgumentTypeError(f"needs the study extra (module {exc.name} is missing): "
+                                         "pip install \".[study]\" in the clone, or make") from None
     try:
         return check_style(text)
     except ValueError as exc:
@@ -307,7 +307,7 @@ def build_parser(prog=None):
     parser.subcommands = sub.choices        # name -> parser: main() reports an error with its command's usage
 
     p = sub.add_parser("reproduce", help=f"every experiment of Section III and every figure "
-                                         f"(--quick: {stated('make quick')})",
+                                         f"({stated('make reproduce')}; --quick: {stated('make quick')})",
                        description="Run the Section III experiments (root selection, robustness, "
                                    "hypotheses, error split, timing) and draw every figure.")
     p.add_argument("--quick", action="store_true",
@@ -420,8 +420,8 @@ def build_parser(prog=None):
     p.add_argument("--kind", choices=("hermite", "bezier", "pchip"), default="hermite",
                    help="the form the solver takes (default hermite; see below)")
     p.add_argument("--n", type=bounded_int(1, 10 ** 6), default=1000,
-                   help="cases per set (default 1000; the report uses 8000; the exact roots take about "
-                        "half a millisecond a case)")
+                   help="cases per set (default 1000; the report uses 8000; the exact roots, in mpmath, are "
+                        "most of the time)")
     p.add_argument("--seed", type=bounded_int(0, 2 ** 32 - 1), default=20140513,
                    help="the cases' seed (default the study's, 20140513)")
     p.add_argument("--time-limit", type=positive_float, default=60.0, metavar="SECONDS",
@@ -474,7 +474,7 @@ class _Failed(Exception):
 
 #: Modules of the extras, and the extra that brings each.
 _EXTRAS = {"matplotlib": "study", "tqdm": "study", "gmpy2": "study", "PIL": "study", "sympy": "symbolic",
-           "jax": "jax", "jaxlib": "jax", "dask": "study", "distributed": "study"}
+           "jax": "jax", "jaxlib": "jax", "dask": "study", "distributed": "study", "mpmath": "study"}
 
 
 def _on_interrupt(signum, frame):
@@ -583,7 +583,7 @@ def _run_command(args, created):
             raise
         extra = _EXTRAS[top]
         print(f"error: `{args.command}` needs the {extra} extra (module {top} is missing): "
-              f"pip install \"pchip[{extra}]\"", file=sys.stderr)
+              f"pip install \".[{extra}]\" in the clone, or make", file=sys.stderr)
         return 1
     except (ValueError, OSError) as exc:
         if isinstance(exc, BrokenPipeError):

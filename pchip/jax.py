@@ -85,6 +85,12 @@ boundary in ``tests/test_jax.py`` and ``tests/test_whole_range.py``:
 
 from __future__ import annotations
 
+try:
+    import jax  # noqa: F401 -- the one import that says which extra is missing
+except ModuleNotFoundError as exc:
+    raise ModuleNotFoundError(f"pchip.jax needs JAX (module {exc.name} is missing): pip install \".[jax]\" in "
+                              "the clone, or make", name=exc.name) from None
+
 from ._jax import (BACKEND, COMPILER_OPTIONS, X64_HELP, bezier_parameter, bezier_parameter32_unjitted,
                    bezier_parameter_unjitted, inverse, inverse32_unjitted, inverse_hermite, inverse_hermite32_unjitted,
                    inverse_hermite_unjitted, inverse_unjitted, require_x64)

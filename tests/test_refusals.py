@@ -195,3 +195,25 @@ def test_report_writes_both_files_or_neither(tmp_path):
     out = run("report", "--out", str(tmp_path), cwd=tmp_path)
     assert out.returncode == 1 and "machine.md" in out.stderr and "Traceback" not in out.stderr, out.stderr
     assert (results / "REPORT.md").read_text() == "old"
+
+
+def test_a_missing_extra_is_named_in_one_line(tmp_path):
+    """On the library-only route (`pip install .`), a command that needs an extra names it, and
+    `import pchip.jax` says which extra brings JAX: the modules stand in as missing here."""
+    evaluate = ("import sys; sys.modules['mpmath'] = None; from pchip.cli import main; "
+                "sys.exit(main(['evaluate', 'pchip.examples.solvers:bisect20', '--n', '5']))")
+    out = subprocess.run([sys.executable, "-c", evaluate], cwd=tmp_path, capture_output=True, text=True,
+                         env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert out.returncode == 1 and out.stdout == "", out.stderr
+    assert out.stderr.strip().splitlines() == ['error: `evaluate` needs the study extra (module mpmath is missing): '
+                                              'pip install ".[study]" in the clone, or make']
+    jax = "import sys; sys.modules['jax'] = None; import pchip.jax"
+    out = subprocess.run([sys.executable, "-c", jax], cwd=tmp_path, capture_output=True, text=True,
+                         env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert out.returncode == 1 and 'pchip.jax needs JAX (module jax is missing): pip install ".[jax]"' in out.stderr
+
+
+def test_render_names_the_folder_it_reads(tmp_path):
+    """render run outside a checkout reads ./results (its --from): the message gives the whole path."""
+    out = run("render", "--out", str(tmp_path / "out"), cwd=tmp_path)
+    assert out.returncode == 1 and f"{tmp_path}/results/" in out.stderr and len(out.stderr.splitlines()) == 1

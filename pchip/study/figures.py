@@ -82,8 +82,8 @@ def check_style(style):
         except Exception:                      # noqa: BLE001  whatever the package raises: not a style
             pass
     examples = ", ".join(n for n in ("ggplot", "classic", "grayscale") if n in mstyle.available)
-    raise ValueError(f"unknown style {text!r}: give a Matplotlib style name (e.g. {examples}) "
-                     "or the path of a .mplstyle file")
+    raise ValueError(f"unknown style {text!r}: give a Matplotlib style name (e.g. {examples}; scienceplots' "
+                     "ieee, nature and science once it is installed) or the path of a .mplstyle file")
 
 
 def _check_style_lines(name, lines):

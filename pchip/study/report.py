@@ -813,7 +813,8 @@ def readme_summary(data, verdict):
         + ("; " + _and(f"`{h}`" for h in explains_analytic)
            + f" {_verb(explains_analytic, 'explains', 'explain')} them." if explains_analytic else
            "; no float64 hypothesis tested explains them (the x87 and float32 rows are in results/machine.md)."),
-        f"* **Accuracy, beyond the paper** ({data['error_split']['unordered']['samples']} cases against mpmath): "
+        f"* **Accuracy, beyond the paper** ({data['error_split']['unordered']['samples']} unordered cases against "
+        "mpmath; increasing ones in REPORT section 4): "
         "within 1 ulp of the exact inverse (% correctly rounded, i.e. within 0.5 ulp, in brackets) in "
         f"{_pct_pair(split['analytic']['ulps'])} of cases for the analytic method (worst "
         f"{split['analytic']['ulps']['max']:.3g} ulps), {_pct_pair(split['newton']['ulps'])} for Newton "

@@ -45,7 +45,7 @@ def load(results_dir, name):
     """The stored record of artefact ``name`` ({"artefact", "scale", "seed", "data"})."""
     path = json_path(results_dir, name)
     if not path.exists():
-        raise FileNotFoundError(f"{path} not found: run `python -m pchip reproduce` "
+        raise FileNotFoundError(f"{path.absolute()} not found: run `python -m pchip reproduce` "
                                 f"(or `python -m pchip reproduce --only {name}`) first")
     try:
         record = json.loads(path.read_text())
@@ -59,7 +59,7 @@ def load(results_dir, name):
 def load_arrays(results_dir, name):
     path = arrays_path(results_dir, name)
     if not path.exists():
-        raise FileNotFoundError(f"{path} not found: run `python -m pchip reproduce --only {name}` first")
+        raise FileNotFoundError(f"{path.absolute()} not found: run `python -m pchip reproduce --only {name}` first")
     try:
         with np.load(path, allow_pickle=False) as stored:
             return {key: stored[key] for key in stored.files}
