@@ -88,8 +88,7 @@ def mpl_style(text):
     try:
         from .study.figures import check_style
     except ModuleNotFoundError as exc:
-        raise argparse.ArgumentTypeError(f"needs the study extra (module {exc.name} is missing): "
-                                         "pip install \".[study]\" in the clone, or make") from None
+        raise argparse.ArgumentTypeError(_missing_extra("study", exc.name)) from None
     try:
         return check_style(text)
     except ValueError as exc:
@@ -477,6 +476,11 @@ _EXTRAS = {"matplotlib": "study", "tqdm": "study", "gmpy2": "study", "PIL": "stu
            "jax": "jax", "jaxlib": "jax", "dask": "study", "distributed": "study", "mpmath": "study"}
 
 
+def _missing_extra(extra, module):
+    """The one wording of a missing extra, with the install line for a clone."""
+    return f"needs the {extra} extra (module {module} is missing): pip install \".[{extra}]\" in the clone, or make"
+
+
 def _on_interrupt(signum, frame):
     from .study.publish import INTERRUPTED
     INTERRUPTED.set()
@@ -582,8 +586,7 @@ def _run_command(args, created):
         if top not in _EXTRAS:
             raise
         extra = _EXTRAS[top]
-        print(f"error: `{args.command}` needs the {extra} extra (module {top} is missing): "
-              f"pip install \".[{extra}]\" in the clone, or make", file=sys.stderr)
+        print(f"error: `{args.command}` {_missing_extra(extra, top)}", file=sys.stderr)
         return 1
     except (ValueError, OSError) as exc:
         if isinstance(exc, BrokenPipeError):
